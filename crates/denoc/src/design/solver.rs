@@ -10,9 +10,10 @@
 //! ```
 //!
 //! where Kₖ is the link's convex set: realizable with a margin (`Jₖ − Eₖ ⪰ 0`, [`Margin`]),
-//! optionally only gaining material (`Jₖ − J₀ₖ ⪰ 0`), mass-centre box, maximum added mass and
-//! reach of the added material (half-spaces), and chosen parameters held fixed (extra rows of
-//! the affine set).
+//! optionally only gaining material (`Jₖ − J₀ₖ ⪰ 0`), mass-centre box, mass-centre ellipsoid
+//! (as an inscribed polytope, conservative by the factor [`ComEllipsoid::INSCRIBED_RADIUS`]),
+//! maximum added mass and reach of the added material (half-spaces), and chosen parameters held
+//! fixed (extra rows of the affine set).
 //!
 //! # Metric
 //!
@@ -55,7 +56,11 @@
 //! * over `stall_window` cycles the gap shrinks by less than the factor `stall_ratio` while
 //!   Dykstra's dual objective (which it ascends monotonically; bounded by the optimum when the
 //!   sets meet) keeps growing by about gap² per cycle: the two sides have stopped approaching
-//!   (a positive distance between the sets), or
+//!   (a positive distance between the sets) — unless some set's Dykstra increment shrinks at
+//!   a rate that spends it within the cycle cap: a constraint active early in the run is then
+//!   being unwound, which holds the iterate still with a constant gap until the increment is
+//!   spent (plateaus of hundreds of cycles are common among the many faces of a
+//!   [`ComEllipsoid`] polytope); or
 //! * the gap decays sublinearly — its decay rate per cycle, measured over doubling segments
 //!   of cycles, falls by more than 1.5x from one segment to the next — and at the current rate
 //!   the tolerance would not be reached within the cycle cap. Dykstra converges linearly when
@@ -165,6 +170,10 @@ pub struct LinkOptions {
     /// Box `[[x_lo, x_hi], [y_lo, y_hi], [z_lo, z_hi]]` (m, link frame) for the link's mass
     /// centre: `lo·m ≤ h ≤ hi·m` per axis (exact since the margin keeps m > 0).
     pub com_box: Option<[[f64; 2]; 3]>,
+    /// Ellipsoid (link frame) for the link's mass centre, kept by an inscribed polytope of
+    /// half-spaces (linear in m and h, exact since the margin keeps m > 0): conservative by the
+    /// factor [`ComEllipsoid::INSCRIBED_RADIUS`].
+    pub com_ellipsoid: Option<ComEllipsoid>,
     /// Largest mass increase (kg): `m − m₀ ≤ Δ`.
     pub max_added_mass: Option<f64>,
     /// Largest RMS distance R (m) of the added material from the link origin:
@@ -185,6 +194,7 @@ impl LinkOptions {
             fixed: [false; 10],
             gain_only: false,
             com_box: None,
+            com_ellipsoid: None,
             max_added_mass: None,
             added_reach: None,
         }
@@ -204,6 +214,92 @@ impl LinkOptions {
         self.fixed[4..10].iter_mut().for_each(|f| *f = true);
         self
     }
+}
+
+/// Axis-aligned ellipsoid (link frame) the mass centre must stay in:
+/// `{c : ‖diag(1/a)(c − c₀)‖ ≤ 1}` with centre c₀ and semi-axes a.
+///
+/// In the parameters (m, h = m c) the exact set `‖diag(1/a)(h − m c₀)‖ ≤ m` is a second-order
+/// cone, whose projection in the solver's metric needs a root search rather than a closed
+/// form. The solver keeps every projection exact and cheap (the reason Dykstra stays simple)
+/// by replacing the ellipsoid with an inscribed polytope: with `c = c₀ + diag(a) u`, the 42
+/// half-spaces `nᵢ·u ≤ ρ` for the unit normals nᵢ of a frequency-2 geodesic sphere (the
+/// icosahedron's 12 vertices and 30 edge midpoints), i.e.
+///
+/// ```text
+/// (diag(1/a) nᵢ)·(h − m c₀) ≤ ρ m        (linear in m and h; exact given m > 0)
+/// ```
+///
+/// with ρ = [`ComEllipsoid::INSCRIBED_RADIUS`] (≈ 0.934), to 10⁻¹⁰ the largest value that
+/// keeps every vertex of the polytope inside the unit ball (a unit test enumerates them).
+/// The allowed set lies between the ellipsoid scaled by ρ about c₀ and the ellipsoid itself:
+/// the bound is conservative by the factor ρ. A design never puts the mass centre outside the
+/// ellipsoid, but may be refused a mass centre inside it; the loss is largest along the nᵢ,
+/// where the polytope's faces sit at ρ, and nil at its vertices, which touch the ellipsoid.
+/// Six of the edge midpoints lie on the link-frame axes, so along ±x, ±y, ±z the mass centre
+/// may go exactly to `c₀ ± ρ a`.
+///
+/// ```
+/// use denoc::design::solver::ComEllipsoid;
+/// use denoc::design::{robot_parameters, solve, DesignProblem, SolverOptions, Status};
+/// use nalgebra::{DMatrix, DVector};
+/// // Planar 2R: link 2's mass centre on its joint axis, and within 0.3 m of it.
+/// let robot = denoc::model::bundled("planar-2r").unwrap();
+/// let mut a = DMatrix::zeros(2, 20);
+/// a[(0, 11)] = 1.0; // link 2, h_x
+/// a[(1, 12)] = 1.0; // link 2, h_y
+/// let mut problem = DesignProblem::new(a, DVector::zeros(2), robot_parameters(&robot)).unwrap();
+/// problem.links[1].com_ellipsoid = Some(ComEllipsoid { centre: [0.0; 3], semi_axes: [0.3; 3] });
+/// let sol = solve(&problem, &SolverOptions::default()).unwrap();
+/// assert_eq!(sol.status, Status::Converged);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ComEllipsoid {
+    /// Centre c₀ (m, link frame).
+    pub centre: [f64; 3],
+    /// Semi-axes (a_x, a_y, a_z) along the link-frame axes (m), positive.
+    pub semi_axes: [f64; 3],
+}
+
+impl ComEllipsoid {
+    /// ρ: the inscribed polytope `{u : nᵢ·u ≤ ρ}` contains the ball of radius ρ and lies in
+    /// the unit ball, its farthest vertices at norm 1 (to 10⁻⁹). 1/ρ is the largest vertex
+    /// norm of `{u : nᵢ·u ≤ 1}` (1.070 466 269 319 27), rounded down at the tenth digit.
+    ///
+    /// ```
+    /// use denoc::design::solver::ComEllipsoid;
+    /// assert!(ComEllipsoid::INSCRIBED_RADIUS > 0.93 && ComEllipsoid::INSCRIBED_RADIUS < 1.0);
+    /// ```
+    pub const INSCRIBED_RADIUS: f64 = 0.934_172_358_9;
+}
+
+/// The unit normals nᵢ of the polytope inscribed in a [`ComEllipsoid`] (unit-ball coordinates
+/// u): the 12 vertices of the icosahedron (0, ±1, ±φ) (cyclic) and the 30 midpoints of its
+/// edges (neighbouring vertices, those with a positive dot product), normalized.
+fn ellipsoid_normals() -> Vec<[f64; 3]> {
+    let phi = 0.5 * (1.0 + 5f64.sqrt());
+    let mut vertices = Vec::with_capacity(12);
+    for s1 in [1.0, -1.0] {
+        for s2 in [1.0, -1.0] {
+            let p = [0.0, s1, s2 * phi];
+            for r in 0..3 {
+                vertices.push([p[r], p[(r + 1) % 3], p[(r + 2) % 3]]);
+            }
+        }
+    }
+    let unit = |v: [f64; 3]| {
+        let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        [v[0] / n, v[1] / n, v[2] / n]
+    };
+    let mut normals: Vec<[f64; 3]> = vertices.iter().map(|&v| unit(v)).collect();
+    for (i, p) in vertices.iter().enumerate() {
+        for q in &vertices[i + 1..] {
+            if p[0] * q[0] + p[1] * q[1] + p[2] * q[2] > 0.0 {
+                normals.push(unit([p[0] + q[0], p[1] + q[1], p[2] + q[2]]));
+            }
+        }
+    }
+    normals
 }
 
 /// A design problem: targets `A π = b` on the stacked parameters, the original π₀ and what
@@ -345,6 +441,9 @@ pub enum Constraint {
         /// True for the upper bound.
         upper: bool,
     },
+    /// Mass centre on the boundary of the polytope inscribed in its [`ComEllipsoid`] (listed
+    /// once however many of the polytope's faces hold it).
+    ComEllipsoid,
     /// `m − m₀ ≤ Δ`.
     MaxAddedMass,
     /// `tr(Σ − Σ₀) ≤ R² (m − m₀)`.
@@ -359,6 +458,7 @@ impl fmt::Display for Constraint {
             Constraint::ComBox { axis, upper } => {
                 write!(f, "mass-centre box ({} {})", ["x", "y", "z"][*axis], if *upper { "upper" } else { "lower" })
             }
+            Constraint::ComEllipsoid => f.write_str("mass-centre ellipsoid"),
             Constraint::MaxAddedMass => f.write_str("maximum added mass"),
             Constraint::AddedReach => f.write_str("reach of the added material"),
         }
@@ -734,6 +834,14 @@ fn check_link(k: usize, o: &LinkOptions) -> Result<()> {
             }
         }
     }
+    if let Some(e) = &o.com_ellipsoid {
+        if e.centre.iter().any(|x| !x.is_finite()) {
+            return bad("com_ellipsoid", format!("centre {:?} m must be finite", e.centre));
+        }
+        if !e.semi_axes.iter().all(|&a| positive(a)) {
+            return bad("com_ellipsoid", format!("semi-axes {:?} m must be positive and finite", e.semi_axes));
+        }
+    }
     if let Some(dm) = o.max_added_mass {
         if !(dm >= 0.0 && dm.is_finite()) {
             return bad("max_added_mass", format!("{dm} kg must be zero or positive and finite"));
@@ -761,6 +869,16 @@ fn half_spaces_in_pi(o: &LinkOptions, p0: &LinkParameters) -> Vec<(Constraint, L
             a[0] = -*hi;
             a[1 + axis] = 1.0;
             out.push((Constraint::ComBox { axis, upper: true }, a, 0.0));
+        }
+    }
+    if let Some(e) = &o.com_ellipsoid {
+        // c = c₀ + diag(a) u, nᵢ·u ≤ ρ:  (diag(1/a) nᵢ)·h − (ρ + (diag(1/a) nᵢ)·c₀) m ≤ 0
+        for n in ellipsoid_normals() {
+            let g = [n[0] / e.semi_axes[0], n[1] / e.semi_axes[1], n[2] / e.semi_axes[2]];
+            let mut a = [0.0; 10];
+            a[0] = -(ComEllipsoid::INSCRIBED_RADIUS + g[0] * e.centre[0] + g[1] * e.centre[1] + g[2] * e.centre[2]);
+            a[1..4].copy_from_slice(&g);
+            out.push((Constraint::ComEllipsoid, a, 0.0));
         }
     }
     if let Some(dm) = o.max_added_mass {
@@ -902,6 +1020,7 @@ impl Setup {
         let mut gap = f64::INFINITY;
         let mut gap_at_check = f64::INFINITY;
         let mut dual_at_check = 0.0;
+        let mut incr_at_check = vec![0.0; self.sets.len()];
         // Gap at cycles W·2^i, to tell linear from sublinear convergence.
         let mut checkpoints: Vec<(usize, f64)> = Vec::new();
         let mut next_checkpoint = options.stall_window;
@@ -931,17 +1050,27 @@ impl Setup {
                 // Stalled: the gap did not shrink over the window, and the dual objective grew
                 // at the rate of sets that stay apart (each cycle adds about gap² to it; a
                 // feasible problem cannot keep that up, its dual being bounded by the optimum).
+                // Not while some set's increment shrinks fast enough to reach zero within the
+                // cycle cap: the iterate is then unwinding a constraint active earlier (it
+                // stands still, the gap constant, until the increment is spent, then moves on).
                 let dual = self.dual_value(&y, &incr);
                 let dual_growth = dual - dual_at_check;
+                let remaining = options.max_cycles.saturating_sub(cycles) as f64;
+                let unwinding = incr.iter().zip(&incr_at_check).any(|(p, &before)| {
+                    let (now, window) = (p.norm(), options.stall_window as f64);
+                    now < before - self.tol && now * window / (before - now) <= remaining
+                });
                 if cycles >= 2 * options.stall_window
                     && gap > options.stall_ratio * gap_at_check
                     && dual_growth >= 0.25 * options.stall_window as f64 * gap * gap
+                    && !unwinding
                 {
                     status = Status::Infeasible;
                     break;
                 }
                 gap_at_check = gap;
                 dual_at_check = dual;
+                incr_at_check.iter_mut().zip(&incr).for_each(|(before, p)| *before = p.norm());
             }
             if cycles == next_checkpoint {
                 checkpoints.push((cycles, gap));
@@ -1066,7 +1195,7 @@ impl Setup {
             }
         }
         for (what, g, beta) in &self.half_spaces[k] {
-            if g.dot(&rk) >= beta - pin {
+            if g.dot(&rk) >= beta - pin && !active.contains(what) {
                 active.push(*what);
             }
         }
@@ -1161,6 +1290,108 @@ mod tests {
         let v = vec_of(&x);
         assert!((mat_of(&v) - x).norm() <= 1e-15 * x.norm());
         assert!((v.norm() - x.norm()).abs() < 1e-13);
+    }
+
+    fn dot3(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+        a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+    }
+
+    #[test]
+    fn ellipsoid_normals_are_42_distinct_unit_vectors() {
+        let normals = ellipsoid_normals();
+        assert_eq!(normals.len(), 42);
+        for (i, n) in normals.iter().enumerate() {
+            assert!((dot3(n, n) - 1.0).abs() < 1e-15);
+            for m in &normals[i + 1..] {
+                assert!(dot3(n, m) < 1.0 - 1e-3, "repeated normal {n:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn ellipsoid_normals_include_the_axes() {
+        let normals = ellipsoid_normals();
+        for axis in 0..3 {
+            for sign in [1.0, -1.0] {
+                let mut e = [0.0; 3];
+                e[axis] = sign;
+                assert!(normals.iter().any(|n| dot3(n, &e) > 1.0 - 1e-15), "{e:?} missing");
+            }
+        }
+    }
+
+    /// Every vertex of `{u : nᵢ·u ≤ ρ}` (a point where three independent planes meet and no
+    /// plane is violated) lies in the unit ball, and the farthest is on its surface: ρ is
+    /// safe and not needlessly small.
+    #[test]
+    fn inscribed_polytope_vertices_lie_in_the_unit_ball() {
+        let rho = ComEllipsoid::INSCRIBED_RADIUS;
+        let normals = ellipsoid_normals();
+        let mut farthest: f64 = 0.0;
+        let mut n_vertices = 0;
+        for i in 0..normals.len() {
+            for j in i + 1..normals.len() {
+                for k in j + 1..normals.len() {
+                    let rows = [normals[i], normals[j], normals[k]];
+                    let n = nalgebra::Matrix3::from_fn(|r, c| rows[r][c]);
+                    if n.determinant().abs() < 1e-9 {
+                        continue;
+                    }
+                    let Some(u) = n.lu().solve(&nalgebra::Vector3::repeat(rho)) else { continue };
+                    let u = [u[0], u[1], u[2]];
+                    if normals.iter().all(|m| dot3(m, &u) <= rho + 1e-12) {
+                        n_vertices += 1;
+                        farthest = farthest.max(dot3(&u, &u).sqrt());
+                    }
+                }
+            }
+        }
+        assert!(n_vertices > 0);
+        assert!(farthest <= 1.0 + 1e-12, "a vertex at norm {farthest} lies outside the ellipsoid");
+        assert!(farthest >= 1.0 - 1e-9, "ρ needlessly small: the farthest vertex is at {farthest}");
+    }
+
+    /// In (m, h), with m ≠ 1 and an off-centre ellipsoid: mass centres on the ρ-scaled
+    /// ellipsoid satisfy every half-space, those just outside the ellipsoid violate one.
+    #[test]
+    fn ellipsoid_half_spaces_bracket_the_ellipsoid() {
+        let e = ComEllipsoid { centre: [0.3, -0.2, 0.1], semi_axes: [0.5, 0.2, 0.05] };
+        let mut o = LinkOptions::new("l", LinkScale { mass: 1.0, length: 1.0 });
+        o.com_ellipsoid = Some(e);
+        let hs = half_spaces_in_pi(&o, &[0.0; 10]);
+        assert_eq!(hs.len(), 42);
+        assert!(hs.iter().all(|(what, _, beta)| *what == Constraint::ComEllipsoid && *beta == 0.0));
+        let m = 2.7;
+        let value = |a: &LinkParameters, c: [f64; 3]| a[0] * m + (1..4).map(|j| a[j] * m * c[j - 1]).sum::<f64>();
+        let rho = ComEllipsoid::INSCRIBED_RADIUS;
+        // Directions spread over the sphere (a Fibonacci lattice).
+        for i in 0..200 {
+            let z = 1.0 - (2 * i + 1) as f64 / 200.0;
+            let t = i as f64 * std::f64::consts::PI * (3.0 - 5f64.sqrt());
+            let v = [(1.0 - z * z).sqrt() * t.cos(), (1.0 - z * z).sqrt() * t.sin(), z];
+            let at = |s: f64| [0, 1, 2].map(|j| e.centre[j] + e.semi_axes[j] * s * v[j]);
+            let inner = at(rho * (1.0 - 1e-12));
+            assert!(hs.iter().all(|(_, a, _)| value(a, inner) <= 0.0), "ρ-ellipsoid point {inner:?} cut off");
+            let outer = at(1.0 + 1e-9);
+            assert!(hs.iter().any(|(_, a, _)| value(a, outer) > 0.0), "point {outer:?} outside the ellipsoid kept");
+        }
+    }
+
+    #[test]
+    fn bad_ellipsoid_is_refused_naming_link_and_field() {
+        let mut o = LinkOptions::new("forearm", LinkScale { mass: 1.0, length: 1.0 });
+        for e in [
+            ComEllipsoid { centre: [0.0; 3], semi_axes: [0.1, 0.0, 0.1] },
+            ComEllipsoid { centre: [0.0; 3], semi_axes: [0.1, -0.1, 0.1] },
+            ComEllipsoid { centre: [0.0; 3], semi_axes: [0.1, f64::INFINITY, 0.1] },
+            ComEllipsoid { centre: [0.0, f64::NAN, 0.0], semi_axes: [0.1; 3] },
+        ] {
+            o.com_ellipsoid = Some(e);
+            let Err(Error::Unsupported(msg)) = check_link(2, &o) else { panic!("{e:?} accepted") };
+            assert!(msg.contains("link 3 ('forearm')") && msg.contains("com_ellipsoid"), "{msg}");
+        }
+        o.com_ellipsoid = Some(ComEllipsoid { centre: [1.0, -2.0, 0.0], semi_axes: [0.1; 3] });
+        assert!(check_link(2, &o).is_ok());
     }
 
     #[test]

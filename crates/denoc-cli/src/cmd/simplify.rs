@@ -1,14 +1,23 @@
-//! `denoc simplify MODEL --target constant|decoupled [--out FILE] [--json]`.
+//! `denoc simplify MODEL --target LIST [--joints LIST] [--lump RANGE [--lump-at Q]]
+//! [--link K:WHAT ...] [--com-box ...] [--com-ellipsoid ...] [--max-added-mass ...]
+//! [--weight K:W ...] [--counter-masses-only] [--samples N] [--seed N] [--out FILE] [--json]`.
+//!
+//! Joints and links are numbered from 1 on the command line and from 0 in the library.
 
 use crate::cmd::convert::write_atomically;
 use crate::format::{num, triple, Align, Table};
 use crate::MODEL_HELP;
 use anyhow::bail;
-use denoc::design::{simplify, Alternative, LinkChange, SimplifyReport, SimplifyRequest, SimplifyTarget, Udu};
+use denoc::design::simplify::MAX_VARIATION;
+use denoc::design::{
+    simplify, Alternative, ComEllipsoid, GimTarget, LinkChange, LinkRule, Lump, SimplifyReport, SimplifyRequest,
+    SimplifyTarget, Udu,
+};
 use denoc::model::{toml_format, urdf};
 use denoc::spatial::Sym3;
 use denoc::Robot;
 use serde_json::{json, Value};
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// A matrix of the library (nalgebra, not a dependency of the CLI) as nested rows.
@@ -19,24 +28,61 @@ macro_rules! rows {
     }};
 }
 
-/// Targets on the command line.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum TargetArg {
-    /// Configuration-invariant GIM (no Coriolis or centrifugal terms)
-    Constant,
-    /// Constant and diagonal GIM
-    Decoupled,
-}
-
 /// The arguments of `simplify`.
 #[derive(clap::Args)]
 pub struct SimplifyArgs {
     #[arg(help = MODEL_HELP)]
     model: String,
-    /// What the new GIM must satisfy
-    #[arg(long, value_enum)]
-    target: TargetArg,
-    /// Write the redesigned model here (.toml or .urdf, atomically) when the target is met
+    /// What the new arm must satisfy: constant, decoupled, balanced, or a combination such as
+    /// constant,balanced or decoupled+balanced
+    #[arg(long, value_name = "LIST", value_parser = target_arg)]
+    target: SimplifyTarget,
+    /// Partial target: only these joints, e.g. 1-3, 1,2,4 or 2-3,5 (of the arm the target is
+    /// posed on: joints 1..k-1 with --lump k-n)
+    #[arg(long, value_name = "LIST", value_parser = joint_list)]
+    joints: Option<JointList>,
+    /// Lock joints k..n (e.g. 4-6, or 6) and lump their links into one rigid payload on link
+    /// k-1; the target is posed on joints 1..k-1 (k >= 2, the range ends at the last joint)
+    #[arg(long, value_name = "RANGE", value_parser = lump_range)]
+    lump: Option<LumpRange>,
+    /// Values of the locked joints, comma-separated, one per joint of --lump (rad or m;
+    /// default: all 0)
+    #[arg(long, value_name = "Q", value_parser = lump_at_arg, allow_hyphen_values = true, requires = "lump")]
+    lump_at: Option<LumpAt>,
+    /// What may change on link K (repeatable; the last --link for a link wins): fixed,
+    /// counter-masses (only added material), any, or a comma list of the quantities that may
+    /// change among mass, com, inertia (e.g. 2:com,inertia holds the mass; 2:mass holds the
+    /// mass centre and the inertia about it). Links without --link: anything may change
+    #[arg(long = "link", value_name = "K:WHAT", value_parser = link_arg, allow_hyphen_values = true)]
+    link: Vec<PerLink<Freedom>>,
+    /// Keep the mass centre of link K in the box [XLO, XHI] × [YLO, YHI] × [ZLO, ZHI] (m,
+    /// compiled link frame; repeatable, the last for a link wins)
+    #[arg(long, value_name = "K:XLO,XHI,YLO,YHI,ZLO,ZHI", value_parser = com_box_arg, allow_hyphen_values = true)]
+    com_box: Vec<PerLink<[[f64; 2]; 3]>>,
+    /// Keep the mass centre of link K in the ellipsoid of centre (CX, CY, CZ) and semi-axes
+    /// (AX, AY, AZ) along the link-frame axes (m, compiled link frame; repeatable, the last
+    /// for a link wins)
+    #[arg(long, value_name = "K:CX,CY,CZ,AX,AY,AZ", value_parser = com_ellipsoid_arg, allow_hyphen_values = true)]
+    com_ellipsoid: Vec<PerLink<[f64; 6]>>,
+    /// Largest mass added to link K (K:KG), or to every link (KG); a per-link bound takes
+    /// precedence over the one for every link (repeatable, the last wins)
+    #[arg(long, value_name = "[K:]KG", value_parser = max_added_mass_arg, allow_hyphen_values = true)]
+    max_added_mass: Vec<MaxAddedMass>,
+    /// Cost weight of link K (W > 0; larger keeps the link closer to the original;
+    /// repeatable, the last for a link wins)
+    #[arg(long, value_name = "K:W", value_parser = weight_arg, allow_hyphen_values = true)]
+    weight: Vec<PerLink<f64>>,
+    /// Only add material (counter-masses): never fall back to moving mass centres and inertias
+    #[arg(long)]
+    counter_masses_only: bool,
+    /// Random configurations of the verification
+    #[arg(long, value_name = "N", default_value_t = 1000, value_parser = clap::value_parser!(u64).range(1..))]
+    samples: u64,
+    /// Seed of every random sample
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    seed: u64,
+    /// Write the redesigned model (every joint) here (.toml or .urdf, atomically) when the
+    /// target is met
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
     /// Print one JSON object instead of tables
@@ -49,6 +95,221 @@ impl SimplifyArgs {
     pub fn model(&self) -> &str {
         &self.model
     }
+}
+
+/// A value for one link, 1-based, with the text it came from (for messages).
+#[derive(Clone, Debug)]
+pub struct PerLink<T> {
+    link: usize,
+    value: T,
+    text: String,
+}
+
+/// The argument of `--link`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Freedom {
+    /// Nothing may change.
+    Fixed,
+    /// Only added material.
+    CounterMasses,
+    /// These quantities may change (the others are held).
+    Change {
+        /// The mass.
+        mass: bool,
+        /// The mass centre.
+        com: bool,
+        /// The inertia about the mass centre.
+        inertia: bool,
+    },
+}
+
+/// The argument of `--max-added-mass`: one link (1-based) or every link.
+#[derive(Clone, Debug)]
+pub struct MaxAddedMass {
+    link: Option<usize>,
+    kg: f64,
+    text: String,
+}
+
+/// The argument of `--joints`: ascending 1-based ranges, checked against the arm later.
+#[derive(Clone, Debug)]
+pub struct JointList {
+    ranges: Vec<(usize, usize)>,
+    text: String,
+}
+
+/// The argument of `--lump`: 1-based `first..=last`, `first >= 2`.
+#[derive(Clone, Copy, Debug)]
+pub struct LumpRange {
+    first: usize,
+    last: usize,
+}
+
+impl std::fmt::Display for LumpRange {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.first == self.last {
+            write!(f, "{}", self.first)
+        } else {
+            write!(f, "{}-{}", self.first, self.last)
+        }
+    }
+}
+
+/// The argument of `--lump-at` (a newtype: clap reads `Option<Vec<_>>` as repeated values).
+#[derive(Clone, Debug)]
+pub struct LumpAt(Vec<f64>);
+
+fn lump_at_arg(text: &str) -> Result<LumpAt, String> {
+    crate::vector::parse(text).map(LumpAt)
+}
+
+fn target_arg(text: &str) -> Result<SimplifyTarget, String> {
+    SimplifyTarget::parse(text).map_err(|e| e.to_string())
+}
+
+/// A joint or link number: 1-based.
+fn number(piece: &str, what: &str) -> Result<usize, String> {
+    let piece = piece.trim();
+    match piece.parse::<usize>() {
+        Ok(0) => Err(format!("{what} 0 does not exist: {what}s are numbered from 1")),
+        Ok(k) => Ok(k),
+        Err(_) => Err(format!("'{piece}' is not a {what} number (1 is the first {what})")),
+    }
+}
+
+/// `a-b` or `a`, 1-based, ascending.
+fn range(piece: &str, what: &str) -> Result<(usize, usize), String> {
+    let piece = piece.trim();
+    if piece.is_empty() {
+        return Err(format!("an empty item: write {what} numbers such as 1-3 or 1,2,4"));
+    }
+    let (lo, hi) = match piece.split_once('-') {
+        Some((a, b)) => (number(a, what)?, number(b, what)?),
+        None => {
+            let k = number(piece, what)?;
+            (k, k)
+        }
+    };
+    if lo > hi {
+        return Err(format!("the range '{piece}' runs backwards: write {hi}-{lo}"));
+    }
+    Ok((lo, hi))
+}
+
+fn joint_list(text: &str) -> Result<JointList, String> {
+    let ranges = text.split(',').map(|p| range(p, "joint")).collect::<Result<Vec<_>, _>>()?;
+    Ok(JointList { ranges, text: text.to_string() })
+}
+
+fn lump_range(text: &str) -> Result<LumpRange, String> {
+    let (first, last) = range(text, "joint")?;
+    if first < 2 {
+        return Err("joint 1 cannot be locked: the target needs at least one free joint, so start the range at 2 \
+                    or later (e.g. 4-6 on a 6-joint arm)"
+            .to_string());
+    }
+    Ok(LumpRange { first, last })
+}
+
+/// `K:REST` with K a 1-based link number.
+fn link_and<'t>(text: &'t str, example: &str) -> Result<(usize, &'t str), String> {
+    let Some((k, rest)) = text.split_once(':') else {
+        return Err(format!("write the link number, a colon and the value, e.g. {example}"));
+    };
+    Ok((number(k, "link")?, rest))
+}
+
+/// Exactly `count` comma-separated finite numbers.
+fn numbers(text: &str, count: usize, names: &str) -> Result<Vec<f64>, String> {
+    let v = crate::vector::parse(text)?;
+    if v.len() != count {
+        return Err(format!("{} value(s) given, {count} needed: {names}", v.len()));
+    }
+    Ok(v)
+}
+
+fn link_arg(text: &str) -> Result<PerLink<Freedom>, String> {
+    let (link, what) = link_and(text, "2:com,inertia")?;
+    let value = match what.trim() {
+        "fixed" => Freedom::Fixed,
+        "counter-masses" => Freedom::CounterMasses,
+        "any" => Freedom::Change { mass: true, com: true, inertia: true },
+        list => {
+            let (mut mass, mut com, mut inertia) = (false, false, false);
+            for word in list.split(',').map(str::trim) {
+                match word {
+                    "mass" => mass = true,
+                    "com" => com = true,
+                    "inertia" => inertia = true,
+                    other => {
+                        return Err(format!(
+                            "'{other}' is not something a link can change: write fixed, counter-masses, any, or a \
+                             comma list of mass, com, inertia"
+                        ))
+                    }
+                }
+            }
+            if com && !inertia {
+                return Err(format!(
+                    "'{what}' moves the mass centre of link {link} but holds its inertia about the mass centre, \
+                     which is not a linear condition: add inertia ({link}:{what},inertia) or hold the mass centre"
+                ));
+            }
+            Freedom::Change { mass, com, inertia }
+        }
+    };
+    Ok(PerLink { link, value, text: text.to_string() })
+}
+
+fn com_box_arg(text: &str) -> Result<PerLink<[[f64; 2]; 3]>, String> {
+    let (link, rest) = link_and(text, "2:-0.1,0.1,-0.05,0.05,0,0.3")?;
+    let v = numbers(rest, 6, "XLO,XHI,YLO,YHI,ZLO,ZHI (m)")?;
+    let value = [[v[0], v[1]], [v[2], v[3]], [v[4], v[5]]];
+    for (axis, [lo, hi]) in ["x", "y", "z"].iter().zip(value) {
+        if lo > hi {
+            return Err(format!("the {axis} bounds {lo}, {hi} are reversed: give the low bound first"));
+        }
+    }
+    Ok(PerLink { link, value, text: text.to_string() })
+}
+
+fn com_ellipsoid_arg(text: &str) -> Result<PerLink<[f64; 6]>, String> {
+    let (link, rest) = link_and(text, "2:0.1,0,0,0.05,0.05,0.05")?;
+    let v = numbers(rest, 6, "CX,CY,CZ,AX,AY,AZ (m)")?;
+    if let Some(a) = v[3..].iter().find(|&&a| a <= 0.0) {
+        return Err(format!("the semi-axis {a} is not positive: give three semi-axes above 0"));
+    }
+    Ok(PerLink { link, value: std::array::from_fn(|i| v[i]), text: text.to_string() })
+}
+
+/// A finite number, `> 0` or `>= 0`.
+fn positive(text: &str, zero_ok: bool, what: &str) -> Result<f64, String> {
+    let text = text.trim();
+    let Ok(x) = text.parse::<f64>() else {
+        return Err(format!("'{text}' is not a number"));
+    };
+    let ok = x.is_finite() && (x > 0.0 || (zero_ok && x == 0.0));
+    if ok {
+        Ok(x)
+    } else {
+        Err(format!("{what} {text} must be {} and finite", if zero_ok { "at least 0" } else { "above 0" }))
+    }
+}
+
+fn max_added_mass_arg(text: &str) -> Result<MaxAddedMass, String> {
+    let (link, kg) = match text.split_once(':') {
+        Some(_) => {
+            let (k, rest) = link_and(text, "2:0.5")?;
+            (Some(k), rest)
+        }
+        None => (None, text),
+    };
+    Ok(MaxAddedMass { link, kg: positive(kg, true, "the added mass (kg)")?, text: text.to_string() })
+}
+
+fn weight_arg(text: &str) -> Result<PerLink<f64>, String> {
+    let (link, w) = link_and(text, "2:10")?;
+    Ok(PerLink { link, value: positive(w, false, "the weight")?, text: text.to_string() })
 }
 
 /// Output format of `--out`, from its extension.
@@ -64,17 +325,108 @@ fn out_format(path: &Path) -> anyhow::Result<bool> {
     }
 }
 
+/// The library request of the arguments, checked against the arm (0-based from here on).
+///
+/// # Errors
+/// A lump that does not end at the last joint, `--lump-at` of the wrong length, a joint or
+/// link the arm the target is posed on does not have.
+fn request(robot: &Robot, args: &SimplifyArgs) -> anyhow::Result<SimplifyRequest> {
+    let n = robot.dof();
+    let mut req = SimplifyRequest::new(args.target);
+    let posed = match args.lump {
+        Some(r) => {
+            if r.last != n {
+                let hint = if r.first <= n {
+                    format!(" (e.g. --lump {})", LumpRange { first: r.first, last: n })
+                } else {
+                    String::new()
+                };
+                bail!("--lump {r}: the locked joints must run to the last joint, {n}, of {}{hint}", robot.name());
+            }
+            let locked = n + 1 - r.first;
+            let at = args.lump_at.as_ref().map_or_else(|| vec![0.0; locked], |a| a.0.clone());
+            if at.len() != locked {
+                bail!(
+                    "--lump-at: {} value(s) given for the {locked} locked joint(s) {r}: give one value per joint",
+                    at.len()
+                );
+            }
+            req.lump = Some(Lump { keep: r.first - 1, at });
+            r.first - 1
+        }
+        None => n,
+    };
+    let posed_on = |what: &str| match args.lump {
+        Some(r) => format!("with --lump {r} the target is posed on {what}s 1-{posed}"),
+        None => format!("{} has {n} {what}{}", robot.name(), if n == 1 { "" } else { "s" }),
+    };
+    if let Some(list) = &args.joints {
+        if let Some(&(_, hi)) = list.ranges.iter().find(|&&(_, hi)| hi > posed) {
+            bail!("--joints {}: joint {hi} does not exist: {}", list.text, posed_on("joint"));
+        }
+        let mut joints: Vec<usize> = list.ranges.iter().flat_map(|&(lo, hi)| (lo - 1)..hi).collect();
+        joints.sort_unstable();
+        joints.dedup();
+        req.joints = Some(joints);
+    }
+    // every link any option names, checked, then one rule per link
+    let named = args
+        .link
+        .iter()
+        .map(|p| ("--link", p.link, &p.text))
+        .chain(args.com_box.iter().map(|p| ("--com-box", p.link, &p.text)))
+        .chain(args.com_ellipsoid.iter().map(|p| ("--com-ellipsoid", p.link, &p.text)))
+        .chain(args.weight.iter().map(|p| ("--weight", p.link, &p.text)))
+        .chain(args.max_added_mass.iter().filter_map(|m| m.link.map(|k| ("--max-added-mass", k, &m.text))));
+    let mut rules: BTreeMap<usize, LinkRule> = BTreeMap::new();
+    for (flag, k, text) in named {
+        if k > posed {
+            bail!("{flag} {text}: link {k} does not exist: {}", posed_on("link"));
+        }
+        rules.entry(k - 1).or_insert_with(|| LinkRule::new(k - 1));
+    }
+    let every = args.max_added_mass.iter().rev().find(|m| m.link.is_none()).map(|m| m.kg);
+    if every.is_some() {
+        for k in 0..posed {
+            rules.entry(k).or_insert_with(|| LinkRule::new(k));
+        }
+    }
+    for (&k, rule) in rules.iter_mut() {
+        match last(&args.link, k) {
+            Some(Freedom::Fixed) => *rule = LinkRule::fixed(k),
+            Some(Freedom::CounterMasses) => rule.counter_masses_only = true,
+            Some(Freedom::Change { mass, com, inertia }) => {
+                (rule.mass, rule.com, rule.inertia) = (mass, com, inertia);
+            }
+            None => {}
+        }
+        rule.com_box = last(&args.com_box, k);
+        rule.com_ellipsoid = last(&args.com_ellipsoid, k)
+            .map(|v| ComEllipsoid { centre: [v[0], v[1], v[2]], semi_axes: [v[3], v[4], v[5]] });
+        rule.weight = last(&args.weight, k);
+        rule.max_added_mass = args.max_added_mass.iter().rev().find(|m| m.link == Some(k + 1)).map(|m| m.kg).or(every);
+    }
+    req.links = rules.into_values().collect();
+    req.samples = usize::try_from(args.samples)?;
+    req.seed = args.seed;
+    req.allow_free = !args.counter_masses_only;
+    Ok(req)
+}
+
+/// The value of the last option for 0-based link `k`.
+fn last<T: Copy>(options: &[PerLink<T>], k: usize) -> Option<T> {
+    options.iter().rev().find(|p| p.link == k + 1).map(|p| p.value)
+}
+
 /// Run `simplify`; `Ok(false)` when the target is infeasible (exit 1).
 ///
 /// # Errors
-/// A bad `--out` (checked before any work), library errors, I/O errors.
+/// A bad `--out` (checked before any work), options the arm does not fit, library errors,
+/// I/O errors.
 pub fn run(robot: &Robot, args: &SimplifyArgs) -> anyhow::Result<bool> {
     let urdf_out = args.out.as_deref().map(out_format).transpose()?;
-    let target = match args.target {
-        TargetArg::Constant => SimplifyTarget::Constant,
-        TargetArg::Decoupled => SimplifyTarget::Decoupled,
-    };
-    let report = simplify(robot, &SimplifyRequest::new(target))?;
+    let request = request(robot, args)?;
+    let report = simplify(robot, &request)?;
     let mut written = None;
     if let (Some(path), Some(is_urdf), Some(new)) = (args.out.as_deref(), urdf_out, report.robot.as_ref()) {
         let text = if is_urdf { urdf::to_string(new) } else { toml_format::to_string(new) };
@@ -84,7 +436,7 @@ pub fn run(robot: &Robot, args: &SimplifyArgs) -> anyhow::Result<bool> {
     if args.json {
         println!("{}", serde_json::to_string(&to_json(robot, &report, written.as_deref()))?);
     } else {
-        print!("{}", render(robot, &report, written.as_deref(), args.out.as_deref()));
+        print!("{}", render(robot, &args.model, &report, written.as_deref(), args.out.as_deref()));
     }
     Ok(report.feasible)
 }
@@ -124,11 +476,14 @@ fn change_json(c: &LinkChange) -> Value {
 fn alternative_json(a: &Alternative) -> Value {
     json!({
         "summary": a.summary,
+        "options": a.options,
         "coordinates": a.coordinates,
         "meaning": a.meaning,
         "gim": a.gim.as_ref().map(|g| rows!(g)),
         "factors": a.factors.as_ref().map(factors_json),
         "max_off_diagonal": a.max_off_diagonal,
+        "max_variation": a.max_variation,
+        "verified": a.verified,
     })
 }
 
@@ -145,6 +500,11 @@ fn to_json(robot: &Robot, r: &SimplifyReport, output: Option<&str>) -> Value {
         "changes": r.changes.iter().map(change_json).collect::<Vec<_>>(),
         "output": output,
         "model": robot.name(),
+        "joints": r.joints.iter().map(|j| j + 1).collect::<Vec<_>>(),
+        "lump": r.lump.as_ref().map(|l| json!({
+            "joints": ((l.keep + 1)..=robot.dof()).collect::<Vec<_>>(),
+            "at": l.at,
+        })),
         "mode": r.mode.map(|m| match m {
             denoc::design::DesignMode::GainOnly => "gain_only",
             denoc::design::DesignMode::Free => "free",
@@ -155,8 +515,11 @@ fn to_json(robot: &Robot, r: &SimplifyReport, output: Option<&str>) -> Value {
         "verification": v.map(|v| json!({
             "samples": v.samples,
             "max_variation": v.max_variation,
+            "exact_variation": v.exact_variation,
             "max_coriolis": v.max_coriolis,
             "max_off_diagonal": v.max_off_diagonal,
+            "max_gravity": v.max_gravity,
+            "exact_gravity": v.exact_gravity,
             "problems": v.problems,
             "passed": v.passed,
         })),
@@ -170,8 +533,49 @@ fn chop(v: [f64; 3]) -> [f64; 3] {
     v.map(|x| if x.abs() < 1e-12 { 0.0 } else { x })
 }
 
-fn names(robot: &Robot) -> Vec<String> {
-    robot.joints().iter().map(|j| j.name.clone()).collect()
+/// The name of 0-based joint `j` (its number if the arm has no such joint).
+fn joint_name(robot: &Robot, j: usize) -> String {
+    robot.joints().get(j).map(|joint| joint.name.clone()).unwrap_or_else(|| format!("joint {}", j + 1))
+}
+
+/// Row and column labels of a `size` × `size` matrix: the names of `joints` (0-based) when
+/// there are that many, else of the first `size` joints (the lumped arm's GIM is smaller
+/// than the arm).
+fn labels(robot: &Robot, joints: &[usize], size: usize) -> Vec<String> {
+    if joints.len() == size {
+        joints.iter().map(|&j| joint_name(robot, j)).collect()
+    } else {
+        (0..size).map(|j| joint_name(robot, j)).collect()
+    }
+}
+
+/// 0-based joints as 1-based ranges: `1-3,5`.
+fn ranges(joints: &[usize]) -> String {
+    let mut parts: Vec<String> = Vec::new();
+    let mut i = 0;
+    while i < joints.len() {
+        let mut k = i;
+        while k + 1 < joints.len() && joints[k + 1] == joints[k] + 1 {
+            k += 1;
+        }
+        parts.push(if k == i { format!("{}", joints[i] + 1) } else { format!("{}-{}", joints[i] + 1, joints[k] + 1) });
+        i = k + 1;
+    }
+    parts.join(",")
+}
+
+/// `"joint 6"`, `"joints 4-6"`.
+fn joints_word(joints: &[usize]) -> String {
+    format!("joint{} {}", if joints.len() == 1 { "" } else { "s" }, ranges(joints))
+}
+
+/// A command-line word, quoted for a POSIX shell when it needs it.
+fn shell_word(word: &str) -> String {
+    if !word.is_empty() && word.chars().all(|c| c.is_ascii_alphanumeric() || "-_./+,:=@".contains(c)) {
+        word.to_string()
+    } else {
+        format!("'{}'", word.replace('\'', r"'\''"))
+    }
 }
 
 fn sym_text(s: &Sym3) -> String {
@@ -185,36 +589,121 @@ fn sym_text(s: &Sym3) -> String {
     t
 }
 
+/// The lines of a partial target: the targeted joints, the locked ones.
+fn partial_text(robot: &Robot, r: &SimplifyReport) -> String {
+    let n = robot.dof();
+    let mut s = String::new();
+    if r.joints.len() < n {
+        s += &format!("target on {}\n", joints_word(&r.joints));
+    }
+    if let Some(l) = &r.lump {
+        let locked: Vec<usize> = (l.keep..n).collect();
+        let kept: Vec<usize> = (0..l.keep).collect();
+        let at: Vec<String> = l.at.iter().map(|&x| num(x)).collect();
+        let at = if at.len() == 1 { at.join("") } else { format!("({})", at.join(", ")) };
+        s += &format!(
+            "{} locked at {at} and lumped as a rigid payload on link {}; {} {}\n",
+            joints_word(&locked),
+            l.keep,
+            if r.feasible { "the GIM below is that of" } else { "the target is posed on" },
+            joints_word(&kept)
+        );
+    }
+    s
+}
+
+/// The verification lines of a feasible design.
+fn verification_text(r: &SimplifyReport) -> String {
+    let Some(v) = &r.verification else {
+        return String::new();
+    };
+    let mut s = String::new();
+    if r.target.gim != GimTarget::Any {
+        s += &format!(
+            "verified: GIM variation {} (relative, {} random configurations), Coriolis {} (relative), {} validation \
+             problem(s)\n",
+            num(v.max_variation),
+            v.samples,
+            num(v.max_coriolis),
+            v.problems.len()
+        );
+        s += &format!(
+            "verified over the whole joint space (exact Fourier coefficients): GIM variation at most {} (relative)\n",
+            num(v.exact_variation)
+        );
+    }
+    if r.target.gim == GimTarget::Decoupled {
+        s += &format!("verified: off-diagonal / smallest diagonal entry {}\n", num(v.max_off_diagonal));
+    }
+    if r.target.balanced {
+        s += &format!(
+            "verified: gravity torque {} (relative to |g| · total mass · arm length, {} random configurations), at \
+             most {} over the whole joint space (exact coefficients)",
+            num(v.max_gravity),
+            v.samples,
+            num(v.exact_gravity)
+        );
+        if r.target.gim == GimTarget::Any {
+            s += &format!(", {} validation problem(s)", v.problems.len());
+        }
+        s += "\n";
+    }
+    for p in &v.problems {
+        s += &format!("  {p}\n");
+    }
+    s
+}
+
+/// One alternative to an infeasible target.
+fn alternative_text(robot: &Robot, model: &str, r: &SimplifyReport, a: &Alternative) -> String {
+    let mut s = format!("\nachievable instead: {}\n", a.summary);
+    if let Some(o) = &a.options {
+        s += &format!("  ask for it with: denoc simplify {} {o}\n", shell_word(model));
+    }
+    for c in &a.coordinates {
+        s += &format!("  new coordinate: {c}\n");
+    }
+    for m in &a.meaning {
+        s += &format!("  {m}\n");
+    }
+    // a coordinate change acts on the targeted joints; a lumped design's GIM is that of the
+    // first joints
+    let joints: &[usize] = if a.factors.is_some() { &r.joints } else { &[] };
+    if let Some(g) = &a.gim {
+        s += "  constant GIM of that design (kg·m²):\n";
+        s += &indent(&crate::format::matrix(&labels(robot, joints, g.nrows()), &rows!(g)));
+    }
+    if let Some(f) = &a.factors {
+        s += &factors_text(&labels(robot, joints, f.u.nrows()), f);
+    }
+    if let Some(x) = a.max_off_diagonal {
+        s += &format!(
+            "  verified: off-diagonal / smallest diagonal of U⁻¹ M(q) U⁻ᵀ ≤ {} over random configurations\n",
+            num(x)
+        );
+    }
+    s += &match (a.max_variation, a.verified) {
+        (Some(x), true) => format!(
+            "  verified: GIM variation {} (relative, over random configurations; a constant GIM has at most {})\n",
+            num(x),
+            num(MAX_VARIATION)
+        ),
+        (Some(x), false) => format!("  not verified (GIM variation {} relative)\n", num(x)),
+        (None, true) => String::new(),
+        (None, false) => "  not verified\n".to_string(),
+    };
+    s
+}
+
 /// Text output.
-fn render(robot: &Robot, r: &SimplifyReport, written: Option<&str>, asked: Option<&Path>) -> String {
+fn render(robot: &Robot, model: &str, r: &SimplifyReport, written: Option<&str>, asked: Option<&Path>) -> String {
     let mut s = format!("simplify {} --target {}: ", robot.name(), r.target);
     if !r.feasible {
         s += "INFEASIBLE\n";
+        s += &partial_text(robot, r);
         s += &format!("reason: {}\n", r.reason.as_deref().unwrap_or("-"));
         for a in &r.alternatives {
-            s += &format!("\nachievable instead: {}\n", a.summary);
-            for c in &a.coordinates {
-                s += &format!("  new coordinate: {c}\n");
-            }
-            for m in &a.meaning {
-                s += &format!("  {m}\n");
-            }
-            if let Some(g) = &a.gim {
-                s += "  constant GIM of that design (kg·m²):\n";
-                s += &indent(&crate::format::matrix(&names(robot), &rows!(g)));
-            }
-            if let Some(f) = &a.factors {
-                s += &factors_text(robot, f);
-            }
-            if let Some(x) = a.max_off_diagonal {
-                s += &format!(
-                    "  verified: off-diagonal / smallest diagonal of U⁻¹ M(q) U⁻ᵀ ≤ {} over random configurations\n",
-                    num(x)
-                );
-            }
-        }
-        if r.alternatives.is_empty() && r.target == SimplifyTarget::Constant {
-            s += "achievable instead: partial targets (chosen joints, a lumped wrist) are not implemented yet\n";
+            s += &alternative_text(robot, model, r, a);
         }
         if asked.is_some() {
             s += "no model written (the target is not met)\n";
@@ -222,15 +711,8 @@ fn render(robot: &Robot, r: &SimplifyReport, written: Option<&str>, asked: Optio
         return s;
     }
     s += &format!("feasible, {}\n", r.mode.map(|m| m.to_string()).unwrap_or_default());
-    if let Some(v) = &r.verification {
-        s += &format!(
-            "verified: GIM variation {} (relative, {} random configurations), Coriolis {} (relative), {} validation problem(s)\n",
-            num(v.max_variation),
-            v.samples,
-            num(v.max_coriolis),
-            v.problems.len()
-        );
-    }
+    s += &partial_text(robot, r);
+    s += &verification_text(r);
     s += &format!(
         "added mass: {} kg\n\nper link (compiled link frames: origin on the joint axis, z along it):\n",
         num(r.added_mass)
@@ -271,15 +753,21 @@ fn render(robot: &Robot, r: &SimplifyReport, written: Option<&str>, asked: Optio
         }
     }
     if let Some(g) = &r.gim {
-        s += "\nconstant GIM (kg·m²):\n";
-        s += &crate::format::matrix(&names(robot), &rows!(g));
+        s += &if r.target.gim == GimTarget::Any {
+            "\nGIM, mean over the joint space (kg·m², not targeted):\n".to_string()
+        } else if r.joints.len() < g.nrows() {
+            format!("\nGIM, mean over the joint space (kg·m²), constant among {}:\n", joints_word(&r.joints))
+        } else {
+            "\nconstant GIM (kg·m²):\n".to_string()
+        };
+        s += &crate::format::matrix(&labels(robot, &[], g.nrows()), &rows!(g));
     }
     if let Some(f) = &r.factors {
-        s += &factors_text(robot, f);
+        s += &factors_text(&labels(robot, &[], f.u.nrows()), f);
     }
     let mut t = Table::new(&[("joint", Align::Left), ("before (mean)", Align::Right), ("after", Align::Right)]);
     for (j, m) in r.motor_inertia.iter().enumerate() {
-        t.row(vec![format!("{} {}", j + 1, robot.joints()[j].name), num(m[0]), num(m[1])]);
+        t.row(vec![format!("{} {}", j + 1, joint_name(robot, j)), num(m[0]), num(m[1])]);
     }
     s += "\ninertia each motor sees (GIM diagonal, kg·m²):\n";
     s += &t.render();
@@ -290,9 +778,9 @@ fn render(robot: &Robot, r: &SimplifyReport, written: Option<&str>, asked: Optio
     s
 }
 
-fn factors_text(robot: &Robot, f: &Udu) -> String {
+fn factors_text(names: &[String], f: &Udu) -> String {
     let mut s = String::from("  M = U D Uᵀ, U unit upper triangular:\n");
-    s += &indent(&crate::format::matrix(&names(robot), &rows!(&f.u)));
+    s += &indent(&crate::format::matrix(names, &rows!(&f.u)));
     let d: Vec<String> = f.d.iter().map(|&x| num(x)).collect();
     s += &format!("  D = diag({})\n", d.join(", "));
     s

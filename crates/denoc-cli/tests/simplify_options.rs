@@ -1,0 +1,276 @@
+//! `denoc simplify` options on the real binary: combined targets, partial targets (`--joints`,
+//! `--lump`), per-link freedoms, and every malformed option refused with exit 2.
+
+mod common;
+
+use common::{arg, denoc};
+use denoc::dynamics::{self, Workspace};
+use denoc::model::{self, LoadOptions};
+use serde_json::Value;
+
+/// The variation bound of a constant design, relative to the GIM's largest entry (and the
+/// gravity bound of a balanced one), as the library verifies them.
+const BOUND: f64 = 1e-9;
+
+fn matrix(v: &Value) -> Vec<Vec<f64>> {
+    v.as_array().unwrap().iter().map(|r| r.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()).collect()
+}
+
+fn f(v: &Value) -> f64 {
+    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
+}
+
+fn max_abs(m: &[Vec<f64>]) -> f64 {
+    m.iter().flatten().fold(0.0f64, |a, x| a.max(x.abs()))
+}
+
+#[test]
+fn puma_constant_is_infeasible_and_offers_the_lumped_wrist() {
+    let j = denoc(["simplify", "puma560", "--target", "constant", "--json"]).expect_code(1).json();
+    assert_eq!(j["feasible"], false);
+    assert_eq!(j["joints"], serde_json::json!([1, 2, 3, 4, 5, 6]));
+    assert!(j["lump"].is_null());
+    let alts = j["alternatives"].as_array().unwrap();
+    let lumped = alts
+        .iter()
+        .find(|a| a["options"].as_str().is_some_and(|o| o.contains("--lump 4-6")))
+        .unwrap_or_else(|| panic!("no --lump 4-6 alternative: {alts:?}"));
+    assert_eq!(lumped["verified"], true);
+    assert!(f(&lumped["max_variation"]) <= BOUND);
+    assert_eq!(matrix(&lumped["gim"]).len(), 3);
+    for a in alts {
+        for k in ["summary", "options", "max_variation", "verified", "gim", "factors"] {
+            assert!(a.get(k).is_some(), "alternative without {k}: {a}");
+        }
+    }
+}
+
+#[test]
+fn puma_constant_with_the_wrist_lumped_writes_the_full_arm() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("puma-lumped.toml");
+    let run = denoc(["simplify", "puma560", "--target", "constant", "--lump", "4-6", "--json", "--out", arg(&out)])
+        .expect_code(0);
+    let j = run.json();
+    assert_eq!(j["feasible"], true);
+    assert_eq!(j["joints"], serde_json::json!([1, 2, 3]));
+    assert_eq!(j["lump"], serde_json::json!({"joints": [4, 5, 6], "at": [0.0, 0.0, 0.0]}));
+    let v = &j["verification"];
+    assert!(f(&v["max_variation"]) <= BOUND && f(&v["exact_variation"]) <= BOUND, "{v}");
+    assert_eq!(v["passed"], true);
+    assert_eq!(j["motor_inertia"].as_array().unwrap().len(), 3);
+    assert_eq!(j["changes"].as_array().unwrap().len(), 6);
+    let gim = matrix(&j["gim"]);
+    assert!(gim.len() == 3 && gim.iter().all(|r| r.len() == 3), "{gim:?}");
+    // the written model has every joint, and with the wrist at the lock values its GIM's
+    // upper-left block is the constant one
+    let robot = model::load(arg(&out), &LoadOptions::default()).unwrap();
+    assert_eq!(robot.dof(), 6);
+    let mut ws = Workspace::new(&robot);
+    for q in [[0.3, -1.2, 2.0, 0.0, 0.0, 0.0], [2.5, 0.4, -0.9, 0.0, 0.0, 0.0]] {
+        let m = dynamics::gim(&robot, &mut ws, &q).unwrap().to_rows();
+        for r in 0..3 {
+            for c in 0..3 {
+                assert!((m[r][c] - gim[r][c]).abs() <= BOUND * max_abs(&gim), "({r}, {c}) at {q:?}");
+            }
+        }
+    }
+    let text = denoc(["simplify", "puma560", "--target", "constant", "--lump", "4-6"]).expect_code(0).stdout;
+    assert!(text.contains("target on joints 1-3\n"), "{text}");
+    assert!(
+        text.contains(
+            "joints 4-6 locked at (0, 0, 0) and lumped as a rigid payload on link 3; the GIM below is that of joints 1-3"
+        ),
+        "{text}"
+    );
+    assert!(text.contains("exact Fourier coefficients"), "{text}");
+}
+
+#[test]
+fn lump_at_gives_the_locked_values() {
+    let j =
+        denoc(["simplify", "saha2006-fig3", "--target", "constant", "--lump", "2-3", "--lump-at", "1,-0.5", "--json"])
+            .expect_code(0)
+            .json();
+    assert_eq!(j["lump"], serde_json::json!({"joints": [2, 3], "at": [1.0, -0.5]}));
+    assert_eq!(matrix(&j["gim"]).len(), 1);
+}
+
+#[test]
+fn planar_2r_constant_and_balanced_is_consistent() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("balanced.toml");
+    let run = denoc(["simplify", "planar-2r", "--target", "constant,balanced", "--json", "--out", arg(&out)]);
+    assert!(run.code == 0 || run.code == 1, "exit {}: {}", run.code, run.stderr);
+    let j = run.json();
+    assert_eq!(j["target"], "constant+balanced");
+    assert_eq!(j["feasible"], run.code == 0);
+    if run.code == 1 {
+        assert!(j["reason"].as_str().is_some_and(|r| !r.is_empty()), "{j}");
+        assert!(!out.exists());
+        return;
+    }
+    let v = &j["verification"];
+    for k in ["max_variation", "exact_variation", "max_gravity", "exact_gravity"] {
+        assert!(f(&v[k]) <= BOUND, "{k}: {v}");
+    }
+    // the written arm's gravity torques vanish (relative to the weight times the reach)
+    let robot = model::load(arg(&out), &LoadOptions::default()).unwrap();
+    let mut ws = Workspace::new(&robot);
+    let scale = 9.81 * robot.total_mass() * 2.0;
+    for q in [[0.3, -1.2], [2.5, 0.4]] {
+        let g = dynamics::gravity(&robot, &mut ws, &q).unwrap();
+        assert!(g.iter().all(|x| x.abs() <= 1e-8 * scale), "gravity {g:?} at {q:?}");
+    }
+}
+
+#[test]
+fn fig3_constant_on_joints_2_and_3() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("fig3-23.toml");
+    let j =
+        denoc(["simplify", "saha2006-fig3", "--target", "constant", "--joints", "2-3", "--json", "--out", arg(&out)])
+            .expect_code(0)
+            .json();
+    assert_eq!(j["joints"], serde_json::json!([2, 3]));
+    assert!(j["lump"].is_null());
+    assert!(f(&j["verification"]["exact_variation"]) <= BOUND);
+    // the block of joints 2-3 is the same at any configuration
+    let robot = model::load(arg(&out), &LoadOptions::default()).unwrap();
+    let mut ws = Workspace::new(&robot);
+    let a = dynamics::gim(&robot, &mut ws, &[0.3, -1.2, 2.0]).unwrap().to_rows();
+    let b = dynamics::gim(&robot, &mut ws, &[2.5, 0.4, -0.9]).unwrap().to_rows();
+    for r in 1..3 {
+        for c in 1..3 {
+            assert!((a[r][c] - b[r][c]).abs() <= BOUND * max_abs(&a), "({r}, {c})");
+        }
+    }
+    let text = denoc(["simplify", "saha2006-fig3", "--target", "constant", "--joints", "2-3"]).expect_code(0).stdout;
+    assert!(text.contains("target on joints 2-3\n"), "{text}");
+    assert!(!text.contains("not implemented"), "{text}");
+}
+
+#[test]
+fn fig3_decoupled_on_joints_2_and_3_labels_each_matrix_by_its_own_joints() {
+    // the coordinate-change alternative's GIM is the 2×2 block of joints 2-3, the lumped one
+    // the 2×2 GIM of joints 1-2: matrices smaller than the arm (once a panic)
+    let run = denoc(["simplify", "saha2006-fig3", "--target", "decoupled", "--joints", "2-3"]).expect_code(1);
+    let text = run.stdout;
+    assert!(text.contains("target on joints 2-3\n"), "{text}");
+    assert!(text.contains("φ3 = θ2 + θ3"), "{text}");
+    assert!(text.contains("ask for it with: denoc simplify saha2006-fig3 --target decoupled --lump 3"), "{text}");
+    // the column headers of each "constant GIM of that design" table, in order
+    let heads: Vec<Vec<&str>> = text
+        .split("constant GIM of that design (kg·m²):\n")
+        .skip(1)
+        .map(|t| t.lines().next().unwrap().split_whitespace().collect())
+        .collect();
+    assert_eq!(heads, [vec!["joint2", "joint3"], vec!["joint1", "joint2"]], "{text}");
+}
+
+#[test]
+fn fixed_and_counter_mass_links() {
+    let j = denoc([
+        "simplify",
+        "saha2006-fig3",
+        "--target",
+        "constant",
+        "--link",
+        "1:fixed",
+        "--link",
+        "2:counter-masses",
+        "--json",
+    ])
+    .expect_code(0)
+    .json();
+    let c1 = &j["changes"][0];
+    assert_eq!(c1["link"], 1);
+    for q in ["mass", "com", "inertia"] {
+        assert_eq!(c1[format!("{q}_before")], c1[format!("{q}_after")], "link 1 {q}: {c1}");
+    }
+    let c2 = &j["changes"][1];
+    assert!(f(&c2["mass_after"]) >= f(&c2["mass_before"]), "{c2}");
+}
+
+#[test]
+fn holding_the_mass_centre_and_inertia_of_link_2_is_a_valid_but_infeasible_request() {
+    // `2:mass`: only the mass may change, the mass centre and the inertia about it are held
+    // (linear conditions); on this arm the target then needs degenerate links
+    let j = denoc(["simplify", "saha2006-fig3", "--target", "constant", "--link", "2:mass", "--json"])
+        .expect_code(1)
+        .json();
+    assert_eq!(j["feasible"], false);
+    assert!(j["reason"].as_str().is_some(), "{j}");
+}
+
+#[test]
+fn malformed_options_exit_2_naming_the_flag_and_write_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("never.toml");
+    // (model, arguments after MODEL, words stderr must contain)
+    let cases: &[(&str, &[&str], &[&str])] = &[
+        ("planar-2r", &["--target", "diagonal"], &["--target", "diagonal"]),
+        ("planar-2r", &["--target", "constant,decoupled"], &["--target", "decoupled"]),
+        ("planar-2r", &["--target", "constant", "--joints", "0-2"], &["--joints", "joint 0"]),
+        ("planar-2r", &["--target", "constant", "--joints", "3-1"], &["--joints", "3-1"]),
+        ("planar-2r", &["--target", "constant", "--joints", "1,,2"], &["--joints", "empty"]),
+        ("planar-2r", &["--target", "constant", "--joints", "9"], &["--joints 9", "2 joints"]),
+        ("saha2006-fig3", &["--target", "constant", "--lump", "1-2"], &["--lump", "1-2", "joint 1"]),
+        ("saha2006-fig3", &["--target", "constant", "--lump", "2"], &["--lump 2", "last joint"]),
+        ("saha2006-fig3", &["--target", "constant", "--lump", "3", "--joints", "3"], &["--joints 3", "1-2"]),
+        ("saha2006-fig3", &["--target", "constant", "--lump", "2-3", "--lump-at", "1"], &["--lump-at", "2 locked"]),
+        ("saha2006-fig3", &["--target", "constant", "--lump", "3", "--lump-at", "1,2"], &["--lump-at"]),
+        ("saha2006-fig3", &["--target", "constant", "--lump", "3", "--lump-at", "x"], &["--lump-at", "'x'"]),
+        ("saha2006-fig3", &["--target", "constant", "--lump-at", "0"], &["--lump"]),
+        ("saha2006-fig3", &["--target", "constant", "--link", "2:wings"], &["--link", "wings"]),
+        ("saha2006-fig3", &["--target", "constant", "--link", "x:mass"], &["--link", "'x'"]),
+        ("saha2006-fig3", &["--target", "constant", "--link", "2"], &["--link", "colon"]),
+        ("saha2006-fig3", &["--target", "constant", "--link", "4:fixed"], &["--link 4:fixed", "3 links"]),
+        ("saha2006-fig3", &["--target", "constant", "--link", "2:com"], &["--link", "2:com", "inertia"]),
+        ("saha2006-fig3", &["--target", "constant", "--com-box", "2:1,2,3"], &["--com-box", "6 needed"]),
+        ("saha2006-fig3", &["--target", "constant", "--com-box", "2:1,0,0,1,0,1"], &["--com-box", "reversed"]),
+        ("saha2006-fig3", &["--target", "constant", "--com-ellipsoid", "2:0,0,0,1,-1,1"], &["--com-ellipsoid", "-1"]),
+        ("saha2006-fig3", &["--target", "constant", "--weight", "2:-1"], &["--weight", "-1"]),
+        ("saha2006-fig3", &["--target", "constant", "--weight", "7:1"], &["--weight 7:1", "link 7"]),
+        ("saha2006-fig3", &["--target", "constant", "--max-added-mass", "-3"], &["--max-added-mass", "-3"]),
+        ("saha2006-fig3", &["--target", "constant", "--max-added-mass", "2:inf"], &["--max-added-mass", "inf"]),
+        ("saha2006-fig3", &["--target", "constant", "--samples", "0"], &["--samples"]),
+    ];
+    for (model, rest, words) in cases {
+        let mut args = vec!["simplify", model];
+        args.extend_from_slice(rest);
+        args.extend_from_slice(&["--out", arg(&out)]);
+        let run = denoc(&args);
+        assert_eq!(run.code, 2, "{args:?}: exit {}\n{}{}", run.code, run.stdout, run.stderr);
+        assert!(!run.stderr.contains("panicked"), "{args:?}: {}", run.stderr);
+        for w in *words {
+            assert!(run.stderr.contains(w), "{args:?}: stderr does not say '{w}':\n{}", run.stderr);
+        }
+        assert!(!out.exists(), "{args:?} wrote a model");
+    }
+    // a lump that ends at the last joint of the 3-joint arm is fine
+    denoc(["simplify", "saha2006-fig3", "--target", "constant", "--lump", "2-3"]).expect_code(0);
+}
+
+#[test]
+fn added_mass_bounds_per_link_take_precedence_and_samples_are_used() {
+    let added = |extra: &[&str]| -> (Vec<f64>, Value) {
+        let mut args = vec!["simplify", "saha2006-fig3", "--target", "constant", "--counter-masses-only", "--json"];
+        args.extend_from_slice(extra);
+        let j = denoc(&args).expect_code(0).json();
+        assert_eq!(j["mode"], "gain_only");
+        let d = j["changes"].as_array().unwrap().iter().map(|c| f(&c["mass_after"]) - f(&c["mass_before"])).collect();
+        (d, j["verification"].clone())
+    };
+    // unbounded, link 3 takes more than 0.2 kg
+    let (free, _) = added(&[]);
+    assert!(free[2] > 0.21, "{free:?}");
+    let (bounded, v) = added(&["--max-added-mass", "0.2", "--samples", "10", "--seed", "7"]);
+    assert!(bounded.iter().all(|&m| m <= 0.2 + 1e-9), "{bounded:?}");
+    assert_eq!(v["samples"], 10);
+    let (mixed, _) = added(&["--max-added-mass", "3:0.3", "--max-added-mass", "0.2"]);
+    assert!(mixed[1] <= 0.2 + 1e-9 && mixed[2] > 0.21, "{mixed:?}");
+    // nothing may be added: infeasible
+    denoc(["simplify", "saha2006-fig3", "--target", "constant", "--counter-masses-only", "--max-added-mass", "0"])
+        .expect_code(1);
+}

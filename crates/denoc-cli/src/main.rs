@@ -157,18 +157,26 @@ enum Command {
                       denoc analyze saha2006-fig3-symbolic --symbolic --set a1=0 --latex\n  denoc analyze ur5 --json"
     )]
     Analyze(cmd::analyze::AnalyzeArgs),
-    /// Redesign an arm's mass distribution for a constant or decoupled GIM
+    /// Redesign an arm's mass distribution for a constant, decoupled and/or balanced arm
     #[command(
         long_about = "Find the nearest physically buildable change of the links' mass properties that makes the \
-                      GIM constant (configuration-invariant, hence no Coriolis terms) or constant and diagonal. \
-                      First only counter-masses are added (within a reach bound); if that fails, mass centres \
-                      and inertias may move. The result is verified at 1000 random configurations and printed \
-                      with the change per link, the counter-masses, the constant GIM and its U D U^T factors. \
-                      An impossible target is explained (parallel axes, links forced degenerate) with what is \
-                      achievable instead. --out writes the new model (.toml or .urdf, atomically).\n\n\
+                      GIM constant (configuration-invariant, hence no Coriolis terms), constant and diagonal \
+                      (decoupled), and/or the gravity vector identically zero (balanced); combinations such as \
+                      constant,balanced are accepted. Partial targets: --joints for a block of joints, --lump for \
+                      the proximal joints with the distal links locked as one rigid payload. Per link: what may \
+                      change (--link), mass-centre box or ellipsoid, largest added mass, cost weight. First only \
+                      counter-masses are added (within a reach bound); if that fails, mass centres and inertias \
+                      may move as the link rules allow. The result is verified at random configurations and from \
+                      its exact Fourier coefficients, and printed with the change per link, the counter-masses, \
+                      the constant GIM and its U D U^T factors. An impossible target is explained (parallel \
+                      axes, links forced degenerate, unbalanceable prismatic joints) with verified alternatives \
+                      (a coordinate change, a lumped payload, the nearest realizable design). --out writes the \
+                      new model (.toml or .urdf, atomically).\n\n\
                       Exit status: 0 when the target is met, 1 when it is infeasible, 2 on bad input. \
                       See docs/design.md.",
-        after_help = "Example:\n  denoc simplify saha2006-fig3 --target constant --out fig3-simple.toml"
+        after_help = "Examples:\n  denoc simplify saha2006-fig3 --target constant --out fig3-simple.toml\n  \
+                      denoc simplify puma560 --target constant --lump 4-6\n  \
+                      denoc simplify saha2006-fig3 --target constant,balanced --link 1:fixed"
     )]
     Simplify(cmd::simplify::SimplifyArgs),
 }

@@ -13,7 +13,7 @@ const SAME_RESPONSE: f64 = 1e-6;
 #[test]
 fn simplified_fig3_step_response_is_the_same_at_10_configurations() {
     let original = model::bundled("saha2006-fig3").unwrap();
-    let report = simplify(&original, &SimplifyRequest::new(SimplifyTarget::Constant)).unwrap();
+    let report = simplify(&original, &SimplifyRequest::new(SimplifyTarget::CONSTANT)).unwrap();
     assert!(report.feasible, "{:?}", report.reason);
     let simplified = report.robot.expect("a feasible report carries the arm");
     // the same gains for both arms, from the original's mean GIM diagonal

@@ -23,7 +23,7 @@ fn gim_at(robot: &denoc::Robot, q: &[f64]) -> DMatrix<f64> {
 
 #[test]
 fn fig3_constant_is_feasible_with_the_corrected_conditions() {
-    let r = run("saha2006-fig3", SimplifyTarget::Constant);
+    let r = run("saha2006-fig3", SimplifyTarget::CONSTANT);
     assert!(r.feasible, "{:?} {:?}", r.reason, r.solver_log);
     assert_eq!(r.mode, Some(DesignMode::GainOnly));
     let v = r.verification.as_ref().unwrap();
@@ -62,7 +62,7 @@ fn fig3_constant_is_feasible_with_the_corrected_conditions() {
 
 #[test]
 fn fig3_decoupled_is_infeasible_with_the_absolute_angle_alternative() {
-    let r = run("saha2006-fig3", SimplifyTarget::Decoupled);
+    let r = run("saha2006-fig3", SimplifyTarget::DECOUPLED);
     assert!(!r.feasible && r.robot.is_none());
     assert_eq!(r.parallel_axes, vec![(1, 2)]);
     let reason = r.reason.as_ref().unwrap();
@@ -88,7 +88,7 @@ fn fig3_decoupled_is_infeasible_with_the_absolute_angle_alternative() {
 
 #[test]
 fn planar_2r_constant_feasible_decoupled_not() {
-    let r = run("planar-2r", SimplifyTarget::Constant);
+    let r = run("planar-2r", SimplifyTarget::CONSTANT);
     assert!(r.feasible);
     let new = r.robot.as_ref().unwrap();
     let c = &new.links()[1].inertial.com;
@@ -97,7 +97,7 @@ fn planar_2r_constant_feasible_decoupled_not() {
     // the motor of joint 1 sees a larger constant inertia than the original's mean
     assert!(r.motor_inertia[0][1] > 0.0 && r.motor_inertia[1][1] > r.motor_inertia[1][0]);
 
-    let d = run("planar-2r", SimplifyTarget::Decoupled);
+    let d = run("planar-2r", SimplifyTarget::DECOUPLED);
     assert!(!d.feasible);
     assert_eq!(d.parallel_axes, vec![(0, 1)]);
     assert!(d.reason.as_ref().unwrap().contains("joints 1 and 2 have parallel axes"));
@@ -107,7 +107,7 @@ fn planar_2r_constant_feasible_decoupled_not() {
 
 #[test]
 fn written_models_reload_with_the_same_gim() {
-    let r = run("saha2006-fig3", SimplifyTarget::Constant);
+    let r = run("saha2006-fig3", SimplifyTarget::CONSTANT);
     let new = r.robot.unwrap();
     let gim = r.gim.unwrap();
     let toml = toml_format::parse_str(&toml_format::to_string(&new), "fig3-simple.toml").unwrap();
@@ -115,7 +115,7 @@ fn written_models_reload_with_the_same_gim() {
     let urdf = urdf::parse_str(&urdf::to_string(&new), "fig3-simple.urdf", None).unwrap();
     let from_urdf = denoc::Robot::new(urdf).unwrap();
     for again in [&from_toml, &from_urdf] {
-        let v = verify(again, SimplifyTarget::Constant, 1000, 7).unwrap();
+        let v = verify(again, SimplifyTarget::CONSTANT, 1000, 7).unwrap();
         assert!(v.passed, "{v:?}");
         let m = gim_at(again, &[0.3, -1.2, 2.0]);
         assert!((m - &gim).abs().max() < 1e-9 * gim.abs().max());
@@ -126,7 +126,7 @@ fn written_models_reload_with_the_same_gim() {
 fn the_original_arms_fail_verification() {
     for name in ["planar-2r", "saha2006-fig3"] {
         let robot = model::bundled(name).unwrap();
-        let v = verify(&robot, SimplifyTarget::Constant, 200, 3).unwrap();
+        let v = verify(&robot, SimplifyTarget::CONSTANT, 200, 3).unwrap();
         assert!(!v.passed && v.max_variation > 1e-3, "{name}: {v:?}");
     }
 }
@@ -144,7 +144,7 @@ fn udu_factors_a_known_matrix() {
 
 #[test]
 fn puma560_constant_is_infeasible_naming_the_wrist_links() {
-    let r = run("puma560", SimplifyTarget::Constant);
+    let r = run("puma560", SimplifyTarget::CONSTANT);
     assert!(!r.feasible && r.robot.is_none());
     assert_eq!(r.forced_degenerate, vec![3, 4, 5], "{:?}", r.solver_log);
     let reason = r.reason.unwrap();

@@ -289,7 +289,7 @@ pub fn invariance_system_with(robot: &Robot, target: &Target, options: &AnalyzeO
 }
 
 /// Row key: (row r, column c, index, wave), 0-based.
-type RowKey = (usize, usize, Vec<i32>, Wave);
+pub(crate) type RowKey = (usize, usize, Vec<i32>, Wave);
 
 /// Every Fourier coefficient of every element as a linear form in π.
 pub(crate) struct Regressor {
@@ -419,19 +419,15 @@ impl Regressor {
         let (singular_values, rank, null_space) = if m == 0 {
             (Vec::new(), 0, DMatrix::zeros(0, 0))
         } else {
-            let svd = scaled.svd(false, true);
-            let mut order: Vec<usize> = (0..svd.singular_values.len()).collect();
-            order.sort_by(|&x, &y| svd.singular_values[y].total_cmp(&svd.singular_values[x]));
-            let sigma: Vec<f64> = order.iter().map(|&i| svd.singular_values[i]).collect();
+            // crate::linalg, not nalgebra's svd (see there); σ come sorted, descending
+            let svd = crate::linalg::svd(&scaled);
+            let sigma = svd.singular_values;
             let largest = sigma.first().copied().unwrap_or(0.0);
             let rank = sigma.iter().filter(|&&s| largest > 0.0 && s > RANK_TOLERANCE * largest).count();
-            let null: Vec<usize> = order[rank..].to_vec();
-            let mut basis = DMatrix::zeros(m, null.len());
-            if let Some(v_t) = &svd.v_t {
-                for (c, &i) in null.iter().enumerate() {
-                    for j in 0..m {
-                        basis[(j, c)] = v_t[(i, j)] * d[j];
-                    }
+            let mut basis = DMatrix::zeros(m, m - rank);
+            for (c, i) in (rank..m).enumerate() {
+                for j in 0..m {
+                    basis[(j, c)] = svd.v_t[(i, j)] * d[j];
                 }
             }
             (sigma.into_iter().take(a.nrows().min(m)).collect(), rank, basis)
@@ -471,14 +467,9 @@ impl UnitCoefficients {
     }
 }
 
-/// The GIM coefficients of the arm cut after link k with link k carrying `param` alone.
-fn unit_coefficients(
-    robot: &Robot,
-    k: usize,
-    param: StandardParameter,
-    n: usize,
-    options: &AnalyzeOptions,
-) -> Result<UnitCoefficients> {
+/// The arm cut after link k, every link massless except link k, which carries `param`
+/// alone (first moments with a unit mass, see the module documentation).
+pub(crate) fn unit_arm(robot: &Robot, k: usize, param: StandardParameter) -> Robot {
     let joints = robot.joints()[..=k].to_vec();
     let massless = Inertial { mass: 0.0, com: Vec3::zero(), inertia: Sym3::zero() };
     let links = robot.links()[..=k]
@@ -489,7 +480,7 @@ fn unit_coefficients(
             inertial: if i == k { param.unit_inertial() } else { massless.clone() },
         })
         .collect();
-    let unit = Robot::from_compiled(
+    Robot::from_compiled(
         robot.name().to_string(),
         robot.source().to_string(),
         robot.base().to_string(),
@@ -498,7 +489,18 @@ fn unit_coefficients(
         robot.gravity().clone(),
         None,
         Vec::new(),
-    );
+    )
+}
+
+/// The GIM coefficients of the arm cut after link k with link k carrying `param` alone.
+fn unit_coefficients(
+    robot: &Robot,
+    k: usize,
+    param: StandardParameter,
+    n: usize,
+    options: &AnalyzeOptions,
+) -> Result<UnitCoefficients> {
+    let unit = unit_arm(robot, k, param);
     let columns = gim_columns(&unit, options.max_grid_points, false)?;
     let scale = columns.iter().flat_map(|c| c.max_abs.iter().copied()).fold(0.0, f64::max);
     let threshold = options.tolerance * scale;

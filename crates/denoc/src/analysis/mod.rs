@@ -50,11 +50,13 @@
 //! Joints are 0-based in code; every serialized or printed field (`row`, `col`,
 //! `depends_on`, `q1..qn` in expressions) is 1-based, as in the paper.
 
+mod balance;
 mod extrema;
 mod fourier;
 mod invariance;
 pub mod symbolic;
 
+pub use balance::{balance_system, exact_bounds, BalanceSystem, ExactBounds};
 pub use fourier::{Term, TrigPoly, Wave};
 pub use invariance::{
     invariance_system, invariance_system_with, standard_parameters, InvarianceSystem, ParamLabel, RowLabel,
@@ -591,7 +593,7 @@ fn grid_starts(grid: &Grid, o: usize, n: usize) -> Starts {
 }
 
 /// Refuse grids larger than the limit, with a message that says what to do.
-fn check_grid_size(robot: &Robot, axes: &[Axis], max_grid_points: usize, what: &str) -> Result<()> {
+pub(crate) fn check_grid_size(robot: &Robot, axes: &[Axis], max_grid_points: usize, what: &str) -> Result<()> {
     let points = Grid::size(axes);
     if points > max_grid_points {
         return Err(Error::Unsupported(format!(

@@ -40,12 +40,12 @@ pub use pseudo_inertia::{
     parameters_of, project_psd, spatial_of, symmetric_eigen, LinkParameters, PseudoInertia, PARAMETER_NAMES,
 };
 pub use simplify::{
-    simplify, verify, Alternative, DesignMode, LinkChange, SimplifyReport, SimplifyRequest, SimplifyTarget, Udu,
-    Verification,
+    simplify, verify, Alternative, DesignMode, GimTarget, LinkChange, LinkRule, Lump, SimplifyReport, SimplifyRequest,
+    SimplifyTarget, Udu, Verification,
 };
 pub use solver::{
-    solve, Constraint, DesignProblem, LinkOptions, LinkReport, LinkScale, Margin, Residual, Solution, SolverOptions,
-    Status, DEFAULT_MARGIN,
+    solve, ComEllipsoid, Constraint, DesignProblem, LinkOptions, LinkReport, LinkScale, Margin, Residual, Solution,
+    SolverOptions, Status, DEFAULT_MARGIN,
 };
 
 use crate::model::Inertial;
@@ -71,7 +71,7 @@ pub fn robot_parameters(robot: &Robot) -> DVector<f64> {
 
 /// The same robot with new link parameters (10 per link, base to tip): kinematics, names and
 /// limits unchanged, each link's mass, mass centre and inertia about the mass centre
-/// recomputed from π, then validated as any model is ([`Robot::new`]).
+/// recomputed from π (links whose parameters equal the robot's own are kept bit for bit), then validated as any model is ([`Robot::new`]).
 ///
 /// # Errors
 /// [`Error::DimensionMismatch`] for a wrong length, [`Error::NonFinite`] for NaN or
@@ -96,9 +96,13 @@ pub fn robot_with_parameters(robot: &Robot, pi: &DVector<f64>) -> Result<Robot> 
         return Err(Error::NonFinite { what: "link parameters".into(), index, value: pi[index] });
     }
     let mut spec = robot.to_spec();
+    let original = robot_parameters(robot);
     for (k, link) in spec.links.iter_mut().enumerate() {
         let mut p = [0.0; 10];
         p.copy_from_slice(&pi.as_slice()[10 * k..10 * k + 10]);
+        if p[..] == original.as_slice()[10 * k..10 * k + 10] {
+            continue; // unchanged: keep the link exactly as it was, not a rounded round trip
+        }
         let si = spatial_of(&p);
         link.inertial = if si.mass > 0.0 {
             Inertial { mass: si.mass, com: si.com(), inertia: si.inertia_about_com() }

@@ -1,49 +1,69 @@
 //! `denoc simplify`: redesign an arm's mass distribution so that its GIM is constant
-//! (configuration-invariant) or constant and diagonal (decoupled), with the result verified
-//! and, when the target is impossible, the reason and what is achievable instead.
+//! (configuration-invariant), constant and diagonal (decoupled), and/or its gravity vector
+//! identically zero (balanced) — for the whole arm, for chosen joints, or for the proximal
+//! joints with the distal links locked as one rigid payload — with the result verified and,
+//! when the target is impossible, the reason and what is achievable instead.
 //!
 //! # Method
 //!
-//! 1. **Targets as linear equations.** Every GIM element is linear in the standard parameters
-//!    π (10 per link, [`super::LinkParameters`]). The regressor columns `∂M/∂π_j (q)` are
-//!    computed exactly by running the GIM kernel on the arm with every link massless except
-//!    one unit parameter. "Constant" is `M_rc(q_s) − M_rc(q_0) = 0` for every element r ≥ c
-//!    at `10 n + 10` seeded random configurations q_s (each element is a trigonometric
-//!    polynomial whose coefficients are linear forms in π, at most 10 n independent ones, so
-//!    generic samples span the same equations as its non-constant Fourier coefficients);
-//!    "decoupled" adds `M_rc(q_0) = 0` for r > c. The stacked rows are compressed to an
-//!    orthonormal basis of their row space (SVD with unit-norm columns, rank tolerance
+//! 1. **Targets as linear equations.** Every GIM element and every gravity torque is linear
+//!    in the standard parameters π (10 per link, [`super::LinkParameters`]), and so are their
+//!    Fourier coefficients. "Constant" is "every non-constant coefficient of the targeted
+//!    elements is zero", "decoupled" adds the constant coefficients off the diagonal, both
+//!    from [`crate::analysis::invariance_system`] (coefficients exact from 5 samples per
+//!    revolute joint); "balanced" is "every coefficient of the targeted gravity torques is
+//!    zero", from [`crate::analysis::balance_system`] (3 samples per revolute joint). The
+//!    stacked homogeneous rows are compressed to an orthonormal basis of their row space
+//!    (every row scaled to unit norm, then an SVD with unit-norm columns, rank tolerance
 //!    [`RANK_TOLERANCE`]).
-//! 2. **Freedoms.** First try: every link may only *gain* material (`J − J₀ ⪰ 0`, buildable
-//!    as counter-masses, [`super::realize`]), within an RMS reach `R_k = reach_factor ·
-//!    max(ℓ_k, L)` of its joint origin, ℓ_k the link's natural size
-//!    ([`super::LinkScale::natural`]) and L the arm's length scale (sum of the distances
-//!    between consecutive joint origins plus twice the last link's mass-centre distance);
-//!    `reach_factor` defaults to 1.5. If that fails, the fallback lets mass, mass centres and
-//!    inertias move freely (the nearest realizable change, [`super::solve`]). Both keep every
-//!    link non-degenerate with the solver's default margin. [`SimplifyReport::mode`] says
-//!    which succeeded.
-//! 3. **Verification** of a design: the new arm's GIM at `samples` (default 1000) seeded
-//!    random configurations, its largest deviation from the mean relative to the mean's
-//!    largest entry ([`MAX_VARIATION`]); the Coriolis matrix at random rates relative to
-//!    `max|M| · max|θ̇|` ([`MAX_CORIOLIS`]); every link validated as a model file is
-//!    (errors and warnings of [`Robot::new`]).
-//! 4. **Infeasible targets.** Pairs of revolute joints whose axes are parallel at every
+//! 2. **Partial targets.** `joints` restricts the GIM target to the principal block of those
+//!    joints and the balance target to their torques. `lump` locks the joints after the first
+//!    `keep` at given values ([`Robot::lumped`]): the distal links become one rigid payload on
+//!    link `keep`, the design is made on that `keep`-joint arm, and its change (added to links
+//!    1..=keep, the payload untouched) is applied to the full arm.
+//! 3. **Freedoms.** Per link ([`LinkRule`]): what may change (mass, mass centre, inertia; or
+//!    only added counter-masses; or nothing), a mass-centre box or ellipsoid, a largest added
+//!    mass and a cost weight. Holding the mass centre while the mass changes is the linear
+//!    condition `h = m c₀`; holding the inertia about the mass centre as well is
+//!    `I_O − m S(c₀) = I_C₀` with `S(c) = |c|² 1 − c cᵀ`, also linear; holding that inertia
+//!    while the mass centre moves is not convex and is refused. First try: every link that may
+//!    change only *gains* material (`J − J₀ ⪰ 0`, buildable as counter-masses,
+//!    [`super::realize`]), within an RMS reach `R_k = reach_factor · max(ℓ_k, L)` of its joint
+//!    origin, ℓ_k the link's natural size ([`super::LinkScale::natural`]) and L the arm's length
+//!    scale (sum of the distances between consecutive joint origins plus twice the last link's
+//!    mass-centre distance); `reach_factor` defaults to 1.5. If that fails, the fallback lets
+//!    the free quantities move (the nearest realizable change, [`super::solve`]), links marked
+//!    counter-masses-only still gaining only. Every link is kept non-degenerate with the
+//!    solver's default margin. [`SimplifyReport::mode`] says which succeeded.
+//! 4. **Verification** of a design, on the arm the target is posed on (the lumped arm for
+//!    `lump`): its GIM at `samples` (default 1000) seeded random configurations, the largest
+//!    deviation of a targeted element from its mean relative to the mean's largest entry
+//!    ([`MAX_VARIATION`]); the same bound over the *whole* joint space from the new arm's own
+//!    exact Fourier coefficients ([`crate::analysis::exact_bounds`]); the Coriolis matrix of the
+//!    targeted joints at random rates of those joints, relative to `max|M| · max|θ̇|`
+//!    ([`MAX_CORIOLIS`]); for `balanced`, the targeted gravity torques sampled and bounded from
+//!    their coefficients, relative to `|g| · total mass · L` ([`MAX_GRAVITY`]); every link
+//!    validated as a model file is (errors and warnings of [`Robot::new`]).
+//! 5. **Infeasible targets.** Pairs of revolute joints whose axes are parallel at every
 //!    configuration make the element (j, i) never identically zero: its mean over the
 //!    configurations is the composite inertia of links j..n about axis j, which is positive
-//!    for any non-degenerate arm. The solver names links it would force degenerate. For an
-//!    infeasible `decoupled` target the constant design is computed and its GIM factored as
-//!    `M = U D Uᵀ` (U unit upper triangular): in the coordinates `φ = Uᵀ θ` the kinetic
-//!    energy is `½ φ̇ᵀ D φ̇`, a diagonal inertia, verified at random configurations; for
-//!    parallel axes `φ_j = θ_i + … + θ_j` is the absolute angle of link j, realized by driving
-//!    joint j from link i−1 with a belt or parallelogram.
+//!    for any non-degenerate arm. A prismatic joint whose axis is not always horizontal carries
+//!    the weight of the links beyond it, so it cannot be balanced. The solver names links it
+//!    would force degenerate. Alternatives computed and verified: for `decoupled`, the
+//!    constant design and its GIM factored as `M = U D Uᵀ` (U unit upper triangular) — in the
+//!    coordinates `φ = Uᵀ θ` the kinetic energy is `½ φ̇ᵀ D φ̇`, a diagonal inertia; for parallel
+//!    axes `φ_j = θ_i + … + θ_j` is the absolute angle of link j, realized by driving joint j
+//!    from link i−1 with a belt or parallelogram; when the links forced degenerate are the
+//!    distal ones from link k on, the same target with links k..n lumped (`--lump k-n`); and
+//!    the nearest realizable design with its residual variation.
 
 use super::{
-    realize, robot_parameters, robot_with_parameters, solve, CounterMasses, DesignProblem, PseudoInertia,
+    realize, robot_parameters, robot_with_parameters, solve, ComEllipsoid, CounterMasses, DesignProblem, PseudoInertia,
     SolverOptions, Status,
 };
+use crate::analysis::{self, Target};
 use crate::dynamics::{self, Workspace};
-use crate::model::{Inertial, Link, Severity};
+use crate::model::Severity;
 use crate::spatial::{JointKind, Sym3, Vec3};
 use crate::{Error, Result, Robot};
 use nalgebra::{DMatrix, DVector};
@@ -55,28 +75,167 @@ use std::fmt;
 pub const MAX_VARIATION: f64 = 1e-9;
 /// Largest accepted Coriolis matrix of a constant design, relative to `max|M| · max|θ̇|`.
 pub const MAX_CORIOLIS: f64 = 1e-9;
-/// Singular values of the column-normalized target rows below this fraction of the largest
-/// count as zero.
+/// Largest accepted gravity torque of a balanced design, relative to `|g| · total mass · L`.
+pub const MAX_GRAVITY: f64 = 1e-9;
+/// Singular values of the normalized target rows below this fraction of the largest count
+/// as zero.
 pub const RANK_TOLERANCE: f64 = 1e-10;
 /// Two unit joint axes count as parallel when `|e_i × e_j|` is below this at every sampled
 /// configuration.
 pub const PARALLEL_TOLERANCE: f64 = 1e-9;
 
-/// What the redesigned GIM must satisfy.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum SimplifyTarget {
-    /// Every element configuration-invariant (hence no Coriolis or centrifugal terms).
+/// What the GIM must satisfy.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum GimTarget {
+    /// Nothing (a balance-only target).
+    Any,
+    /// Every targeted element configuration-invariant (hence no Coriolis or centrifugal terms).
     Constant,
-    /// Constant and diagonal.
+    /// Constant, and zero off the diagonal.
     Decoupled,
+}
+
+/// What the redesigned arm must satisfy: a GIM target and/or static balance.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct SimplifyTarget {
+    /// The GIM target.
+    pub gim: GimTarget,
+    /// The gravity vector identically zero.
+    pub balanced: bool,
+}
+
+impl SimplifyTarget {
+    /// A configuration-invariant GIM.
+    pub const CONSTANT: SimplifyTarget = SimplifyTarget { gim: GimTarget::Constant, balanced: false };
+    /// A constant diagonal GIM.
+    pub const DECOUPLED: SimplifyTarget = SimplifyTarget { gim: GimTarget::Decoupled, balanced: false };
+    /// A gravity vector identically zero.
+    pub const BALANCED: SimplifyTarget = SimplifyTarget { gim: GimTarget::Any, balanced: true };
+
+    /// Parse `constant`, `decoupled`, `balanced` or a combination joined by `,` or `+`
+    /// (`constant,balanced`, `decoupled+balanced`).
+    ///
+    /// # Errors
+    /// [`Error::Unsupported`] for an unknown word, an empty list, or both `constant` and
+    /// `decoupled`.
+    ///
+    /// ```
+    /// use denoc::design::{GimTarget, SimplifyTarget};
+    /// let t = SimplifyTarget::parse("constant+balanced").unwrap();
+    /// assert_eq!((t.gim, t.balanced), (GimTarget::Constant, true));
+    /// assert_eq!(t.to_string(), "constant+balanced");
+    /// assert!(SimplifyTarget::parse("diagonal").is_err());
+    /// ```
+    pub fn parse(text: &str) -> Result<SimplifyTarget> {
+        let mut target = SimplifyTarget { gim: GimTarget::Any, balanced: false };
+        let words: Vec<&str> = text.split([',', '+']).map(str::trim).collect();
+        for word in &words {
+            let gim = match *word {
+                "constant" => GimTarget::Constant,
+                "decoupled" => GimTarget::Decoupled,
+                "balanced" => {
+                    target.balanced = true;
+                    continue;
+                }
+                other => {
+                    return Err(Error::Unsupported(format!(
+                        "unknown simplify target '{other}' in '{text}': use constant, decoupled, balanced or a \
+                         combination such as constant,balanced"
+                    )))
+                }
+            };
+            if target.gim != GimTarget::Any && target.gim != gim {
+                return Err(Error::Unsupported(format!(
+                    "simplify target '{text}': decoupled already includes constant; give one of them"
+                )));
+            }
+            target.gim = gim;
+        }
+        if target.gim == GimTarget::Any && !target.balanced {
+            return Err(Error::Unsupported("empty simplify target".into()));
+        }
+        Ok(target)
+    }
 }
 
 impl fmt::Display for SimplifyTarget {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            SimplifyTarget::Constant => "constant",
-            SimplifyTarget::Decoupled => "decoupled",
-        })
+        let mut parts = Vec::new();
+        match self.gim {
+            GimTarget::Any => {}
+            GimTarget::Constant => parts.push("constant"),
+            GimTarget::Decoupled => parts.push("decoupled"),
+        }
+        if self.balanced {
+            parts.push("balanced");
+        }
+        f.write_str(&parts.join("+"))
+    }
+}
+
+/// Distal joints locked as one rigid payload ([`Robot::lumped`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Lump {
+    /// Number of proximal joints that stay (the links after link `keep` are lumped onto it).
+    pub keep: usize,
+    /// Values of the locked joints keep+1..=n (rad or m).
+    pub at: Vec<f64>,
+}
+
+/// What may change on one link, its bounds and its cost weight.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LinkRule {
+    /// 0-based link.
+    pub link: usize,
+    /// The mass may change.
+    pub mass: bool,
+    /// The mass centre may move.
+    pub com: bool,
+    /// The inertia about the mass centre may change.
+    pub inertia: bool,
+    /// Only add material (buildable as counter-masses), in every mode.
+    pub counter_masses_only: bool,
+    /// Box `[[x_lo, x_hi], [y_lo, y_hi], [z_lo, z_hi]]` (m, compiled link frame) for the mass centre.
+    pub com_box: Option<[[f64; 2]; 3]>,
+    /// Ellipsoid (compiled link frame) for the mass centre.
+    pub com_ellipsoid: Option<ComEllipsoid>,
+    /// Largest mass increase (kg).
+    pub max_added_mass: Option<f64>,
+    /// Cost weight (> 0; larger keeps the link closer to the original).
+    pub weight: Option<f64>,
+}
+
+impl LinkRule {
+    /// Everything may change, no bounds, weight 1.
+    ///
+    /// ```
+    /// let rule = denoc::design::LinkRule::new(2);
+    /// assert!(rule.mass && rule.com && rule.inertia && !rule.counter_masses_only);
+    /// ```
+    pub fn new(link: usize) -> LinkRule {
+        LinkRule {
+            link,
+            mass: true,
+            com: true,
+            inertia: true,
+            counter_masses_only: false,
+            com_box: None,
+            com_ellipsoid: None,
+            max_added_mass: None,
+            weight: None,
+        }
+    }
+    /// Nothing may change.
+    ///
+    /// ```
+    /// let rule = denoc::design::LinkRule::fixed(0);
+    /// assert!(!rule.mass && !rule.com && !rule.inertia);
+    /// ```
+    pub fn fixed(link: usize) -> LinkRule {
+        LinkRule { mass: false, com: false, inertia: false, ..LinkRule::new(link) }
+    }
+    fn is_fixed(&self) -> bool {
+        !self.mass && !self.com && !self.inertia
     }
 }
 
@@ -85,9 +244,15 @@ impl fmt::Display for SimplifyTarget {
 pub struct SimplifyRequest {
     /// The target.
     pub target: SimplifyTarget,
+    /// Partial target: only these joints (0-based; `None`: every joint of the target arm).
+    pub joints: Option<Vec<usize>>,
+    /// Partial target: the distal joints locked as a rigid payload.
+    pub lump: Option<Lump>,
+    /// Per-link freedoms, bounds and weights (links without a rule: everything may change).
+    pub links: Vec<LinkRule>,
     /// Random configurations of the verification (at least 1000 by default).
     pub samples: usize,
-    /// Seed of every random sample (targets and verification).
+    /// Seed of every random sample.
     pub seed: u64,
     /// Reach of the counter-masses in the gain-only mode, as a multiple of
     /// `max(link size, arm length scale)` (module documentation).
@@ -99,16 +264,20 @@ pub struct SimplifyRequest {
 }
 
 impl SimplifyRequest {
-    /// The defaults for a target: 1000 samples, seed 1, reach factor 1.5, free fallback on.
+    /// The defaults for a target: whole arm, no rules, 1000 samples, seed 1, reach factor 1.5,
+    /// free fallback on.
     ///
     /// ```
     /// use denoc::design::{SimplifyRequest, SimplifyTarget};
-    /// let r = SimplifyRequest::new(SimplifyTarget::Constant);
+    /// let r = SimplifyRequest::new(SimplifyTarget::CONSTANT);
     /// assert_eq!(r.samples, 1000);
     /// ```
     pub fn new(target: SimplifyTarget) -> Self {
         SimplifyRequest {
             target,
+            joints: None,
+            lump: None,
+            links: Vec::new(),
             samples: 1000,
             seed: 1,
             reach_factor: 1.5,
@@ -123,7 +292,7 @@ impl SimplifyRequest {
 pub enum DesignMode {
     /// Material only added, as counter-masses within the reach bound.
     GainOnly,
-    /// Mass, mass centres and inertias moved freely (nearest realizable change).
+    /// Mass, mass centres and inertias moved within the link rules (nearest realizable change).
     Free,
 }
 
@@ -197,15 +366,26 @@ impl Udu {
 pub struct Verification {
     /// Random configurations used.
     pub samples: usize,
-    /// Largest `|M(q)_ij − M̄_ij|` over them, relative to `max|M̄|` (M̄ the mean).
+    /// Largest `|M(q)_ij − M̄_ij|` of the targeted elements over the samples, relative to
+    /// `max|M̄|` (M̄ the mean); 0 without a GIM target.
     pub max_variation: f64,
-    /// Largest `|C(q, θ̇)_ij|` relative to `max|M̄| · max|θ̇|`, at random rates.
+    /// The same over the whole joint space, bounded from the new arm's exact Fourier
+    /// coefficients ([`crate::analysis::exact_bounds`]).
+    pub exact_variation: f64,
+    /// Largest `|C(q, θ̇)_ij|` over the targeted joints relative to `max|M̄| · max|θ̇|`, at
+    /// random rates of those joints; 0 without a GIM target.
     pub max_coriolis: f64,
-    /// For `decoupled`: the largest off-diagonal entry of M̄ relative to its smallest diagonal one.
+    /// For `decoupled`: the largest targeted off-diagonal entry of M̄ relative to its smallest
+    /// diagonal one (the exact constant coefficients).
     pub max_off_diagonal: f64,
+    /// For `balanced`: the largest targeted gravity torque over the samples relative to
+    /// `|g| · total mass · L`; 0 otherwise.
+    pub max_gravity: f64,
+    /// The same, bounded from the exact coefficients.
+    pub exact_gravity: f64,
     /// Validation problems of the new model (errors and warnings), as `denoc check` words them.
     pub problems: Vec<String>,
-    /// All checks within [`MAX_VARIATION`], [`MAX_CORIOLIS`] and no problem.
+    /// All checks within [`MAX_VARIATION`], [`MAX_CORIOLIS`], [`MAX_GRAVITY`] and no problem.
     pub passed: bool,
 }
 
@@ -232,17 +412,25 @@ pub struct LinkChange {
 pub struct Alternative {
     /// One line for people.
     pub summary: String,
+    /// The `denoc simplify` options that ask for it, when it is a different request.
+    pub options: Option<String>,
     /// The mechanical meaning, when there is one.
     pub meaning: Vec<String>,
     /// The new coordinates, e.g. `φ3 = θ2 + θ3`.
     pub coordinates: Vec<String>,
-    /// The constant GIM it starts from (the `constant` design).
+    /// The constant GIM of that design, when it has one.
     pub gim: Option<DMatrix<f64>>,
-    /// Its `U D Uᵀ` factors.
+    /// Its `U D Uᵀ` factors (coordinate-change alternatives).
     pub factors: Option<Udu>,
     /// Verified: largest off-diagonal entry of `U⁻¹ M(q) U⁻ᵀ` over random configurations
     /// relative to the smallest diagonal entry of D.
     pub max_off_diagonal: Option<f64>,
+    /// Verified GIM variation of that design (relative, as [`Verification::max_variation`]).
+    pub max_variation: Option<f64>,
+    /// Checked by the f64 kernels: a design meeting a (partial) target passed its verification,
+    /// a coordinate change diagonalized the GIM at random configurations, the nearest design's
+    /// residual variation was measured.
+    pub verified: bool,
 }
 
 /// The result of [`simplify`].
@@ -250,6 +438,10 @@ pub struct Alternative {
 pub struct SimplifyReport {
     /// The target asked.
     pub target: SimplifyTarget,
+    /// The targeted joints, 0-based (of the lumped arm for a lump).
+    pub joints: Vec<usize>,
+    /// The lump asked, if any.
+    pub lump: Option<Lump>,
     /// A design meeting the target was found and verified.
     pub feasible: bool,
     /// The freedoms of the design found.
@@ -258,22 +450,25 @@ pub struct SimplifyReport {
     pub reason: Option<String>,
     /// What is achievable instead (infeasible targets).
     pub alternatives: Vec<Alternative>,
-    /// The redesigned arm (feasible targets).
+    /// The redesigned arm, every joint (feasible targets).
     pub robot: Option<Robot>,
-    /// Its constant GIM (the mean over the verification samples).
+    /// The arm the target holds on: the redesigned lumped arm for a lump, else `robot`.
+    pub target_robot: Option<Robot>,
+    /// The GIM of `target_robot`: its constant coefficients (the mean over the joint space).
     pub gim: Option<DMatrix<f64>>,
     /// `U D Uᵀ` factors of `gim`.
     pub factors: Option<Udu>,
     /// The verification.
     pub verification: Option<Verification>,
-    /// Per-link changes (every link, changed or not).
+    /// Per-link changes (every link of the full arm, changed or not).
     pub changes: Vec<LinkChange>,
     /// Total added mass (kg; negative if mass was removed in the free mode).
     pub added_mass: f64,
-    /// Per joint, the inertia its motor sees: the GIM diagonal, before (mean over the
-    /// verification configurations) and after (constant).
+    /// Per joint of the target arm, the inertia its motor sees: the GIM diagonal, before (mean
+    /// over the joint space) and after.
     pub motor_inertia: Vec<[f64; 2]>,
-    /// Pairs (i, j), i < j, 0-based, of revolute joints with parallel axes at every configuration.
+    /// Pairs (i, j), i < j, 0-based, of targeted revolute joints with parallel axes at every
+    /// configuration.
     pub parallel_axes: Vec<(usize, usize)>,
     /// Links the solver reports forced degenerate, 0-based (last run).
     pub forced_degenerate: Vec<usize>,
@@ -281,16 +476,18 @@ pub struct SimplifyReport {
     pub solver_log: Vec<String>,
 }
 
-/// Redesign `robot`'s mass distribution to meet `request.target` (module documentation).
+/// Redesign `robot`'s mass distribution to meet `request` (module documentation).
 ///
 /// # Errors
-/// [`Error::Unsupported`] for a request without samples or a non-positive reach factor;
-/// errors of the kernels and the solver (none expected on a valid model).
+/// [`Error::Unsupported`] for a request without samples, a non-positive reach factor, a
+/// joint or link the (lumped) arm does not have, an inconsistent link rule, or an arm too
+/// large for the exact coefficient grids; [`Robot::lumped`]'s errors; errors of the kernels
+/// and the solver (none expected on a valid model).
 ///
 /// ```
 /// use denoc::design::{simplify, SimplifyRequest, SimplifyTarget};
 /// let robot = denoc::model::bundled("planar-2r").unwrap();
-/// let report = simplify(&robot, &SimplifyRequest::new(SimplifyTarget::Constant)).unwrap();
+/// let report = simplify(&robot, &SimplifyRequest::new(SimplifyTarget::CONSTANT)).unwrap();
 /// assert!(report.feasible);
 /// let new = report.robot.unwrap();
 /// // the mass centre of link 2 is now on joint axis 2
@@ -306,23 +503,46 @@ pub fn simplify(robot: &Robot, request: &SimplifyRequest) -> Result<SimplifyRepo
             request.reach_factor
         )));
     }
-    let n = robot.dof();
-    let pi0 = robot_parameters(robot);
-    let a = target_rows(robot, request.target, request.seed)?;
-    let parallel_axes = parallel_axis_pairs(robot, request.seed)?;
-    let length = arm_length_scale(robot);
+    let work = match &request.lump {
+        Some(l) => robot.lumped(l.keep, &l.at)?,
+        None => robot.clone(),
+    };
+    let n = work.dof();
+    let joints = targeted_joints(&work, request.joints.as_deref())?;
+    for rule in &request.links {
+        if rule.link >= n {
+            return Err(Error::Unsupported(format!(
+                "simplify: a rule names link {}, but the {}arm has {n} links",
+                rule.link + 1,
+                if request.lump.is_some() { "lumped " } else { "" }
+            )));
+        }
+    }
+    let pi0 = robot_parameters(&work);
+    let rows = target_rows(&work, request.target, &joints)?;
+    let (rule_a, rule_b) = rule_rows(&work, &request.links)?;
+    let a = stack(&[&rows, &rule_a]);
+    let b = DVector::from_iterator(a.nrows(), std::iter::repeat(0.0).take(rows.nrows()).chain(rule_b.iter().copied()));
+    let parallel_axes: Vec<(usize, usize)> = parallel_axis_pairs(&work, request.seed)?
+        .into_iter()
+        .filter(|(i, j)| joints.contains(i) && joints.contains(j))
+        .collect();
+    let length = arm_length_scale(&work);
 
     let mut solver_log = Vec::new();
     let mut forced_degenerate = Vec::new();
     let mut blocking = Vec::new();
+    let mut nearest = None;
     let mut found = None;
     let modes: &[DesignMode] =
         if request.allow_free { &[DesignMode::GainOnly, DesignMode::Free] } else { &[DesignMode::GainOnly] };
     for &mode in modes {
-        let mut problem = DesignProblem::new(a.clone(), DVector::zeros(a.nrows()), pi0.clone())?;
+        let mut problem = DesignProblem::new(a.clone(), b.clone(), pi0.clone())?;
         for (k, link) in problem.links.iter_mut().enumerate() {
-            link.name = robot.links()[k].name.clone();
-            if mode == DesignMode::GainOnly {
+            link.name = work.links()[k].name.clone();
+            let rule = request.links.iter().rev().find(|r| r.link == k).cloned().unwrap_or_else(|| LinkRule::new(k));
+            apply_rule(link, &rule, &pi0.as_slice()[10 * k..10 * k + 10]);
+            if (mode == DesignMode::GainOnly || rule.counter_masses_only) && !rule.is_fixed() {
                 link.gain_only = true;
                 link.added_reach = Some(request.reach_factor * link.scale.length.max(length));
             }
@@ -332,34 +552,51 @@ pub fn simplify(robot: &Robot, request: &SimplifyRequest) -> Result<SimplifyRepo
         forced_degenerate = sol.forced_degenerate();
         blocking = sol.blocking();
         if sol.status != Status::Converged {
+            nearest = Some(sol.pi_realizable.clone());
             continue;
         }
-        let Ok(new) = robot_with_parameters(robot, &sol.pi).and_then(|r| renamed(r, request.target)) else {
+        // parameters held fixed are restored exactly (the solver's round trip through its
+        // scaled coordinates changes them by rounding)
+        let mut pi = sol.pi.clone();
+        for (k, link) in problem.links.iter().enumerate() {
+            for (p, &fixed) in link.fixed.iter().enumerate() {
+                if fixed {
+                    pi[10 * k + p] = pi0[10 * k + p];
+                }
+            }
+        }
+        let Ok(new_work) = robot_with_parameters(&work, &pi) else {
             solver_log.push(format!("{mode}: the design does not compile as a model"));
             continue;
         };
-        let verification = verify(&new, request.target, request.samples, request.seed)?;
+        let verification = verify_design(&new_work, request.target, &joints, request.samples, request.seed)?;
         if verification.passed {
-            found = Some((mode, new, verification, sol.pi.clone()));
+            found = Some((mode, new_work, verification, pi));
             break;
         }
         solver_log.push(format!(
-            "{mode}: verification failed (variation {:.2e}, Coriolis {:.2e}, off-diagonal {:.2e}, {} problem(s))",
+            "{mode}: verification failed (variation {:.2e}, exact {:.2e}, Coriolis {:.2e}, off-diagonal {:.2e}, \
+             gravity {:.2e}, {} problem(s))",
             verification.max_variation,
+            verification.exact_variation,
             verification.max_coriolis,
             verification.max_off_diagonal,
+            verification.max_gravity,
             verification.problems.len()
         ));
     }
 
-    let before_mean = mean_gim(robot, request.samples, request.seed)?;
+    let before = analysis::exact_bounds(&work)?.gim_mean;
     let mut report = SimplifyReport {
         target: request.target,
+        joints: joints.clone(),
+        lump: request.lump.clone(),
         feasible: false,
         mode: None,
         reason: None,
         alternatives: vec![],
         robot: None,
+        target_robot: None,
         gim: None,
         factors: None,
         verification: None,
@@ -371,27 +608,268 @@ pub fn simplify(robot: &Robot, request: &SimplifyRequest) -> Result<SimplifyRepo
         solver_log,
     };
     match found {
-        Some((mode, new, verification, pi)) => {
-            let gim = mean_gim(&new, request.samples, request.seed)?;
-            report.changes = link_changes(robot, &new, &pi0, &pi, mode);
-            report.added_mass = new.total_mass() - robot.total_mass();
-            report.motor_inertia = (0..n).map(|i| [before_mean[(i, i)], gim[(i, i)]]).collect();
+        Some((mode, new_work, verification, pi)) => {
+            let full_pi0 = robot_parameters(robot);
+            let mut full_pi = full_pi0.clone();
+            for j in 0..pi.len() {
+                full_pi[j] += pi[j] - pi0[j];
+            }
+            let full = renamed(robot_with_parameters(robot, &full_pi)?, request.target)?;
+            let gim = chop(analysis::exact_bounds(&new_work)?.gim_mean);
+            report.changes = link_changes(robot, &full, &full_pi0, &full_pi, mode);
+            report.added_mass = full.total_mass() - robot.total_mass();
+            report.motor_inertia = (0..n).map(|i| [before[(i, i)], gim[(i, i)]]).collect();
             report.factors = Udu::factor(&gim).ok();
             report.gim = Some(gim);
             report.feasible = true;
             report.mode = Some(mode);
             report.verification = Some(verification);
-            report.robot = Some(new);
+            report.target_robot = Some(if request.lump.is_some() { new_work } else { full.clone() });
+            report.robot = Some(full);
             report.forced_degenerate = vec![];
         }
         None => {
-            report.reason = Some(reason_text(robot, request.target, &parallel_axes, &forced_degenerate, &blocking));
-            if request.target == SimplifyTarget::Decoupled {
-                report.alternatives = decoupled_alternatives(robot, request, &parallel_axes)?;
+            let unbalanceable = unbalanceable_prismatic(&work, &joints, request)?;
+            report.reason =
+                Some(reason_text(&work, request.target, &parallel_axes, &forced_degenerate, &blocking, &unbalanceable));
+            if request.target.gim == GimTarget::Decoupled {
+                report.alternatives.extend(decoupled_alternatives(robot, request, &parallel_axes)?);
+            }
+            if let Some(alt) = lumped_alternative(robot, request, &forced_degenerate)? {
+                report.alternatives.push(alt);
+            }
+            if let Some(pi) = nearest {
+                report.alternatives.extend(nearest_alternative(&work, request, &joints, &pi)?);
             }
         }
     }
     Ok(report)
+}
+
+/// The targeted joints: all, or the given ones (checked, sorted, deduplicated).
+fn targeted_joints(work: &Robot, joints: Option<&[usize]>) -> Result<Vec<usize>> {
+    let n = work.dof();
+    let Some(list) = joints else {
+        return Ok((0..n).collect());
+    };
+    if list.is_empty() {
+        return Err(Error::Unsupported("simplify: the joint list of a partial target is empty".into()));
+    }
+    if let Some(&k) = list.iter().find(|&&k| k >= n) {
+        return Err(Error::Unsupported(format!(
+            "simplify: the partial target names joint {}, but the arm the target is posed on has {n} joints",
+            k + 1
+        )));
+    }
+    let mut out = list.to_vec();
+    out.sort_unstable();
+    out.dedup();
+    Ok(out)
+}
+
+/// The link options of one rule (mass, first moment and inertia holds, bounds, weight).
+fn apply_rule(link: &mut super::LinkOptions, rule: &LinkRule, p0: &[f64]) {
+    if !rule.mass {
+        link.fixed[0] = true;
+    }
+    if !rule.mass && !rule.com {
+        link.fixed[1..4].iter_mut().for_each(|f| *f = true);
+    }
+    if !rule.mass && !rule.com && !rule.inertia {
+        link.fixed[4..10].iter_mut().for_each(|f| *f = true);
+    }
+    // the remaining holds are rows of the affine set (rule_rows)
+    link.com_box = rule.com_box;
+    link.com_ellipsoid = rule.com_ellipsoid;
+    link.max_added_mass = rule.max_added_mass;
+    if let Some(w) = rule.weight {
+        link.weight = w;
+    }
+    debug_assert_eq!(p0.len(), 10);
+}
+
+/// Affine rows `A π = b` of the holds that are not plain fixed parameters: mass centre held
+/// while the mass changes (`h − m c₀ = 0`), and then the inertia about it
+/// (`I_O − m S(c₀) = I_C₀`).
+fn rule_rows(work: &Robot, rules: &[LinkRule]) -> Result<(DMatrix<f64>, DVector<f64>)> {
+    let cols = 10 * work.dof();
+    let mut rows: Vec<(Vec<(usize, f64)>, f64)> = Vec::new();
+    let mut seen = vec![false; work.dof()];
+    for rule in rules.iter().rev() {
+        let k = rule.link;
+        if std::mem::replace(&mut seen[k], true) {
+            continue;
+        }
+        let name = &work.links()[k].name;
+        if let Some(w) = rule.weight {
+            if !(w > 0.0 && w.is_finite()) {
+                return Err(Error::Unsupported(format!(
+                    "simplify: link {} ('{name}') weight {w}: a weight must be positive and finite",
+                    k + 1
+                )));
+            }
+        }
+        if !rule.inertia && rule.com {
+            return Err(Error::Unsupported(format!(
+                "simplify: link {} ('{name}'): keeping the inertia while the mass centre moves is not a linear \
+                 condition; hold the mass centre too, or let the inertia change",
+                k + 1
+            )));
+        }
+        if !rule.mass {
+            continue; // plain fixed parameters (apply_rule)
+        }
+        let l = &work.links()[k].inertial;
+        let c = [l.com.x, l.com.y, l.com.z];
+        if !rule.com {
+            for (a, &ca) in c.iter().enumerate() {
+                rows.push((vec![(10 * k + 1 + a, 1.0), (10 * k, -ca)], 0.0));
+            }
+        }
+        if !rule.inertia {
+            let s = [
+                c[1] * c[1] + c[2] * c[2],
+                c[0] * c[0] + c[2] * c[2],
+                c[0] * c[0] + c[1] * c[1],
+                -c[0] * c[1],
+                -c[0] * c[2],
+                -c[1] * c[2],
+            ];
+            let ic = &l.inertia;
+            let ic = [ic.xx, ic.yy, ic.zz, ic.xy, ic.xz, ic.yz];
+            for p in 0..6 {
+                rows.push((vec![(10 * k + 4 + p, 1.0), (10 * k, -s[p])], ic[p]));
+            }
+        }
+    }
+    let mut a = DMatrix::zeros(rows.len(), cols);
+    let mut b = DVector::zeros(rows.len());
+    for (i, (entries, rhs)) in rows.iter().enumerate() {
+        for &(j, v) in entries {
+            a[(i, j)] += v;
+        }
+        b[i] = *rhs;
+    }
+    Ok((a, b))
+}
+
+/// Rows of several matrices with the same number of columns, stacked.
+fn stack(parts: &[&DMatrix<f64>]) -> DMatrix<f64> {
+    let cols = parts.first().map(|p| p.ncols()).unwrap_or(0);
+    let rows: usize = parts.iter().map(|p| p.nrows()).sum();
+    let mut out = DMatrix::zeros(rows, cols);
+    let mut r = 0;
+    for p in parts {
+        out.view_mut((r, 0), (p.nrows(), cols)).copy_from(*p);
+        r += p.nrows();
+    }
+    out
+}
+
+/// The target as homogeneous rows `A π = 0` (exact Fourier coefficients), compressed to an
+/// orthonormal basis of their row space (module documentation, step 1).
+fn target_rows(work: &Robot, target: SimplifyTarget, joints: &[usize]) -> Result<DMatrix<f64>> {
+    let n = work.dof();
+    let all = joints.len() == n;
+    let mut parts = Vec::new();
+    let gim_target = match (target.gim, all) {
+        (GimTarget::Any, _) => None,
+        (GimTarget::Constant, true) => Some(Target::Constant),
+        (GimTarget::Decoupled, true) => Some(Target::Decoupled),
+        (g, false) => Some(Target::Block { joints: joints.to_vec(), decoupled: g == GimTarget::Decoupled }),
+    };
+    if let Some(t) = gim_target {
+        parts.push(analysis::invariance_system(work, &t)?.a);
+    }
+    if target.balanced {
+        parts.push(analysis::balance_system(work, joints)?.b);
+    }
+    let refs: Vec<&DMatrix<f64>> = parts.iter().collect();
+    let mut a = if refs.is_empty() { DMatrix::zeros(0, 10 * n) } else { stack(&refs) };
+    Ok(compress_rows(&mut a))
+}
+
+/// A basis (orthonormal after the column scaling) of the row space of the
+/// homogeneous rows `a`: rows scaled to unit norm, columns to unit norm, SVD, rank by
+/// [`RANK_TOLERANCE`].
+fn compress_rows(a: &mut DMatrix<f64>) -> DMatrix<f64> {
+    let cols = a.ncols();
+    for i in 0..a.nrows() {
+        let norm = a.row(i).norm();
+        if norm > 0.0 {
+            a.row_mut(i).scale_mut(1.0 / norm);
+        }
+    }
+    let norms: Vec<f64> = (0..cols).map(|j| a.column(j).norm()).collect();
+    for (j, &nj) in norms.iter().enumerate() {
+        if nj > 0.0 {
+            a.column_mut(j).scale_mut(1.0 / nj);
+        }
+    }
+    if a.nrows() == 0 {
+        return DMatrix::zeros(0, cols);
+    }
+    // crate::linalg, not nalgebra's svd, which fails on some such sparse inputs (see there)
+    let svd = crate::linalg::svd(a);
+    let v_t = svd.v_t;
+    let smax = svd.singular_values.first().copied().unwrap_or(0.0);
+    let keep: Vec<usize> = (0..svd.singular_values.len())
+        .filter(|&i| smax > 0.0 && svd.singular_values[i] > RANK_TOLERANCE * smax)
+        .collect();
+    let mut out = DMatrix::zeros(keep.len(), cols);
+    for (r, &i) in keep.iter().enumerate() {
+        for j in 0..cols {
+            // Ã = A diag(1/norms) = U Σ Vᵀ, so A x = 0 ⇔ Ã (diag(norms) x) = 0 ⇔ Vᵀ_r diag(norms) x = 0
+            out[(r, j)] = v_t[(i, j)] * norms[j];
+        }
+    }
+    out
+}
+
+/// The constant GIM with its rounding noise removed: an entry at most
+/// [`crate::analysis::DEFAULT_TOLERANCE`] times `sqrt(M_ii M_jj)` (the bound of an
+/// off-diagonal entry of a positive definite matrix) is set to 0, the rule by which
+/// [`crate::analysis::analyze`] calls a coefficient zero.
+fn chop(mut m: DMatrix<f64>) -> DMatrix<f64> {
+    let d: Vec<f64> = (0..m.nrows()).map(|i| m[(i, i)].abs()).collect();
+    for i in 0..m.nrows() {
+        for j in 0..m.ncols() {
+            if m[(i, j)].abs() <= analysis::DEFAULT_TOLERANCE * (d[i] * d[j]).sqrt() {
+                m[(i, j)] = 0.0;
+            }
+        }
+    }
+    m
+}
+
+/// Targeted prismatic joints whose axis is not perpendicular to gravity at some sampled
+/// configuration: their gravity force is the weight of the links beyond along the axis.
+fn unbalanceable_prismatic(work: &Robot, joints: &[usize], request: &SimplifyRequest) -> Result<Vec<usize>> {
+    if !request.target.balanced {
+        return Ok(Vec::new());
+    }
+    let g = work.gravity().clone();
+    let gn = g.norm();
+    if gn == 0.0 {
+        return Ok(Vec::new());
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(request.seed ^ 0x9f15);
+    let mut ws = Workspace::new(work);
+    let mut out = Vec::new();
+    for _ in 0..5 {
+        let q = random_q(work, &mut rng);
+        let frames = dynamics::forward_kinematics(work, &mut ws, &q)?;
+        for &i in joints {
+            if work.joints()[i].kind == JointKind::Prismatic
+                && frames[i].rotation.col(2).dot(&g).abs() > 1e-9 * gn
+                && !out.contains(&i)
+            {
+                out.push(i);
+            }
+        }
+    }
+    out.sort_unstable();
+    Ok(out)
 }
 
 /// The reason text of an infeasible target.
@@ -401,9 +879,10 @@ fn reason_text(
     parallel: &[(usize, usize)],
     degenerate: &[usize],
     blocking: &[usize],
+    unbalanceable: &[usize],
 ) -> String {
     let mut lines = Vec::new();
-    if target == SimplifyTarget::Decoupled && !parallel.is_empty() {
+    if target.gim == GimTarget::Decoupled {
         for &(i, j) in parallel {
             lines.push(format!(
                 "joints {} and {} have parallel axes at every configuration, so element ({}, {}) can never be \
@@ -419,21 +898,155 @@ fn reason_text(
             ));
         }
     }
+    for &i in unbalanceable {
+        lines.push(format!(
+            "joint {} is prismatic and its axis is not always perpendicular to gravity: its gravity force is the \
+             weight of links {}..{} along the axis, zero only if they are massless",
+            i + 1,
+            i + 1,
+            robot.dof()
+        ));
+    }
     let names = |ks: &[usize]| {
         ks.iter().map(|&k| format!("link {} ('{}')", k + 1, robot.links()[k].name)).collect::<Vec<_>>().join(", ")
     };
     if !degenerate.is_empty() {
         lines.push(format!(
-            "a {target} GIM would force {} to be degenerate (mass on a line or a plane, or no mass)",
+            "a {target} design would force {} to be degenerate (mass on a line or a plane, or no mass)",
             names(degenerate)
         ));
     } else if !blocking.is_empty() && lines.is_empty() {
-        lines.push(format!("the {target} target could not be met with {} physically realizable", names(blocking)));
+        lines.push(format!(
+            "the {target} target could not be met with {} physically realizable within the allowed changes and \
+             bounds",
+            names(blocking)
+        ));
     }
     if lines.is_empty() {
-        lines.push(format!("no physically realizable mass distribution with a {target} GIM was found"));
+        lines.push(format!(
+            "no physically realizable mass distribution meeting the {target} target was found within the allowed \
+             changes and bounds"
+        ));
     }
     lines.join("; ")
+}
+
+/// For an infeasible target whose degenerate links are the distal ones from link k+1 on:
+/// the same target with those links lumped at the zero configuration.
+fn lumped_alternative(robot: &Robot, request: &SimplifyRequest, degenerate: &[usize]) -> Result<Option<Alternative>> {
+    let n = robot.dof();
+    let Some(&first) = degenerate.iter().min() else {
+        return Ok(None);
+    };
+    if request.lump.is_some() || first == 0 || request.target.gim == GimTarget::Any {
+        return Ok(None);
+    }
+    let joints = match &request.joints {
+        Some(j) => {
+            let kept: Vec<usize> = j.iter().copied().filter(|&k| k < first).collect();
+            if kept.is_empty() {
+                return Ok(None);
+            }
+            Some(kept)
+        }
+        None => None,
+    };
+    let lump = Lump { keep: first, at: vec![0.0; n - first] };
+    // rules on the lumped links no longer apply (the payload is not redesigned)
+    let links = request.links.iter().filter(|r| r.link < first).cloned().collect();
+    let sub = SimplifyRequest { lump: Some(lump), joints: joints.clone(), links, ..request.clone() };
+    let report = simplify(robot, &sub)?;
+    let (range, what) = if first + 1 == n {
+        (format!("{n}"), format!("link {n} lumped as a rigid payload on link {first} (joint {n} locked at 0)"))
+    } else {
+        let r = format!("{}-{n}", first + 1);
+        (r.clone(), format!("links {r} lumped as one rigid payload on link {first} (joints {r} locked at 0)"))
+    };
+    let mut options = format!("--target {} --lump {range}", request.target);
+    if let Some(j) = &joints {
+        options += &format!(" --joints {}", j.iter().map(|k| (k + 1).to_string()).collect::<Vec<_>>().join(","));
+    }
+    Ok(Some(if report.feasible {
+        Alternative {
+            summary: format!(
+                "with {what}, the {} target on joints 1-{first} is feasible ({}), verified",
+                request.target,
+                report.mode.map(|m| m.to_string()).unwrap_or_default()
+            ),
+            options: Some(options),
+            meaning: vec![],
+            coordinates: vec![],
+            gim: report.gim.clone(),
+            factors: None,
+            max_off_diagonal: None,
+            max_variation: report.verification.as_ref().map(|v| v.max_variation),
+            verified: true,
+        }
+    } else {
+        Alternative {
+            summary: format!(
+                "with {what}, the {} target is not feasible either: {}",
+                request.target,
+                report.reason.unwrap_or_default()
+            ),
+            options: Some(options),
+            meaning: vec![],
+            coordinates: vec![],
+            gim: None,
+            factors: None,
+            max_off_diagonal: None,
+            max_variation: None,
+            verified: false,
+        }
+    }))
+}
+
+/// The nearest realizable design of the last solver run (targets not met): how much of the
+/// variation it removes.
+fn nearest_alternative(
+    work: &Robot,
+    request: &SimplifyRequest,
+    joints: &[usize],
+    pi: &DVector<f64>,
+) -> Result<Option<Alternative>> {
+    if request.target.gim == GimTarget::Any {
+        return Ok(None);
+    }
+    let Ok(near) = robot_with_parameters(work, pi) else {
+        return Ok(None);
+    };
+    let samples = request.samples.min(200);
+    let before = verify_design(work, request.target, joints, samples, request.seed)?;
+    let after = verify_design(&near, request.target, joints, samples, request.seed)?;
+    if after.max_variation.is_nan() || after.max_variation >= before.max_variation {
+        return Ok(None);
+    }
+    let decoupled = request.target.gim == GimTarget::Decoupled;
+    let off_diagonal = if decoupled {
+        format!(
+            " and a largest off-diagonal entry of {:.3e} of the smallest diagonal one (original {:.3e})",
+            after.max_off_diagonal, before.max_off_diagonal
+        )
+    } else {
+        String::new()
+    };
+    let after_variation = after.max_variation;
+    Ok(Some(Alternative {
+        summary: format!(
+            "the nearest physically realizable design (targets not met) leaves a GIM variation of \
+             {after_variation:.3e} (relative) against {:.3e} for the original{off_diagonal}, over {samples} random \
+             configurations",
+            before.max_variation
+        ),
+        options: None,
+        meaning: vec![],
+        coordinates: vec![],
+        gim: None,
+        factors: None,
+        max_off_diagonal: decoupled.then_some(after.max_off_diagonal),
+        max_variation: Some(after_variation),
+        verified: true,
+    }))
 }
 
 /// For an infeasible `decoupled` target: the constant design and the coordinates that
@@ -443,35 +1056,41 @@ fn decoupled_alternatives(
     request: &SimplifyRequest,
     parallel: &[(usize, usize)],
 ) -> Result<Vec<Alternative>> {
-    let constant = SimplifyRequest { target: SimplifyTarget::Constant, ..request.clone() };
+    let constant =
+        SimplifyRequest { target: SimplifyTarget { gim: GimTarget::Constant, ..request.target }, ..request.clone() };
     let report = simplify(robot, &constant)?;
-    let (Some(new), Some(gim)) = (report.robot.as_ref(), report.gim.as_ref()) else {
+    let (Some(new), Some(gim)) = (report.target_robot.as_ref(), report.gim.as_ref()) else {
         return Ok(vec![Alternative {
             summary: "no constant GIM is achievable either, so no constant change of coordinates diagonalizes it"
                 .into(),
+            options: None,
             meaning: vec![],
             coordinates: vec![],
             gim: None,
             factors: None,
             max_off_diagonal: None,
+            max_variation: None,
+            verified: false,
         }]);
     };
-    let factors = Udu::factor(gim)?;
-    let n = robot.dof();
+    // the coordinate change acts on the targeted block
+    let joints = &report.joints;
+    let block = DMatrix::from_fn(joints.len(), joints.len(), |i, j| gim[(joints[i], joints[j])]);
+    let factors = Udu::factor(&block)?;
     let scale = factors.u.norm().max(1.0);
     let mut coordinates = Vec::new();
     let mut meaning = Vec::new();
-    for j in 0..n {
-        let coupled: Vec<usize> = (0..j).filter(|&i| factors.u[(i, j)].abs() > 1e-9 * scale).collect();
+    for (bj, &j) in joints.iter().enumerate() {
+        let coupled: Vec<usize> = (0..bj).filter(|&bi| factors.u[(bi, bj)].abs() > 1e-9 * scale).collect();
         if coupled.is_empty() {
             continue;
         }
-        let mut terms: Vec<String> = coupled.iter().map(|&i| term(factors.u[(i, j)], i)).collect();
+        let mut terms: Vec<String> = coupled.iter().map(|&bi| term(factors.u[(bi, bj)], joints[bi])).collect();
         terms.push(format!("θ{}", j + 1));
         coordinates.push(format!("φ{} = {}", j + 1, terms.join(" + ").replace("+ -", "- ")));
-        let first = coupled[0];
-        let unit = coupled.iter().all(|&i| (factors.u[(i, j)] - 1.0).abs() < 1e-6);
-        let chain = (first..j).all(|i| coupled.contains(&i)) && (first..j).all(|i| parallel.contains(&(i, j)));
+        let first = joints[coupled[0]];
+        let unit = coupled.iter().all(|&bi| (factors.u[(bi, bj)] - 1.0).abs() < 1e-6);
+        let chain = (first..j).all(|i| coupled.iter().any(|&bi| joints[bi] == i) && parallel.contains(&(i, j)));
         if unit && chain {
             let angles: Vec<String> = (first..=j).map(|i| format!("θ{}", i + 1)).collect();
             meaning.push(format!(
@@ -493,33 +1112,28 @@ fn decoupled_alternatives(
             ));
         }
     }
-    let max_off_diagonal = diagonal_in_coordinates(new, &factors, request.samples, request.seed)?;
+    let max_off_diagonal = diagonal_in_coordinates(new, joints, &factors, request.samples, request.seed)?;
     Ok(vec![Alternative {
         summary: format!(
-            "make the GIM constant ({}), then use the coordinates φ = Uᵀ θ of its U D Uᵀ factors: \
-             the inertia is D, diagonal",
+            "make the GIM constant ({}), then use the coordinates φ = Uᵀ θ of its U D Uᵀ factors: the inertia is D, \
+             diagonal",
             report.mode.map(|m| m.to_string()).unwrap_or_default()
         ),
+        options: None,
         meaning,
         coordinates,
-        gim: Some(gim.clone()),
+        gim: Some(block),
         factors: Some(factors),
         max_off_diagonal: Some(max_off_diagonal),
+        max_variation: report.verification.as_ref().map(|v| v.max_variation),
+        verified: max_off_diagonal <= MAX_VARIATION,
     }])
 }
 
-fn term(c: f64, i: usize) -> String {
-    if (c - 1.0).abs() < 1e-9 {
-        format!("θ{}", i + 1)
-    } else {
-        format!("{c:.6}·θ{}", i + 1)
-    }
-}
-
-/// Largest off-diagonal entry of `U⁻¹ M(q) U⁻ᵀ` over random configurations relative to the
-/// smallest entry of D.
-fn diagonal_in_coordinates(robot: &Robot, f: &Udu, samples: usize, seed: u64) -> Result<f64> {
-    let n = robot.dof();
+/// Largest off-diagonal entry of `U⁻¹ M_JJ(q) U⁻ᵀ` (J the targeted joints) over random
+/// configurations relative to the smallest entry of D.
+fn diagonal_in_coordinates(robot: &Robot, joints: &[usize], f: &Udu, samples: usize, seed: u64) -> Result<f64> {
+    let b = joints.len();
     // U is unit triangular, hence always invertible
     let uinv =
         f.u.clone().try_inverse().ok_or_else(|| Error::Unsupported("simplify: U factor not invertible".into()))?;
@@ -530,9 +1144,10 @@ fn diagonal_in_coordinates(robot: &Robot, f: &Udu, samples: usize, seed: u64) ->
     for _ in 0..samples {
         let q = random_q(robot, &mut rng);
         let m = dynamics::gim(robot, &mut ws, &q)?.to_dmatrix();
-        let t = &uinv * m * uinv.transpose();
-        for i in 0..n {
-            for j in 0..n {
+        let block = DMatrix::from_fn(b, b, |i, j| m[(joints[i], joints[j])]);
+        let t = &uinv * block * uinv.transpose();
+        for i in 0..b {
+            for j in 0..b {
                 if i != j {
                     worst = worst.max(t[(i, j)].abs() / dmin);
                 }
@@ -540,6 +1155,128 @@ fn diagonal_in_coordinates(robot: &Robot, f: &Udu, samples: usize, seed: u64) ->
         }
     }
     Ok(worst)
+}
+
+/// The redesigned arm under its own name (`NAME-constant`, `NAME-decoupled+balanced`), so
+/// reports and files written from it do not pass for the original.
+fn renamed(robot: Robot, target: SimplifyTarget) -> Result<Robot> {
+    let mut spec = robot.to_spec();
+    spec.name = format!("{}-{}", spec.name, target.to_string().replace('+', "-"));
+    Robot::new(spec)
+}
+
+/// The built-in verification of a design for the whole arm (module documentation, step 4).
+///
+/// # Errors
+/// Kernel errors (none on a valid model); [`Error::Unsupported`] for an arm too large for
+/// the exact coefficient grids.
+///
+/// ```
+/// use denoc::design::{verify, SimplifyTarget};
+/// let robot = denoc::model::bundled("planar-2r").unwrap();
+/// let v = verify(&robot, SimplifyTarget::CONSTANT, 100, 1).unwrap();
+/// assert!(!v.passed && v.max_variation > 0.1); // the original arm's GIM varies
+/// assert!(v.exact_variation >= v.max_variation); // the exact bound covers every sample
+/// ```
+pub fn verify(robot: &Robot, target: SimplifyTarget, samples: usize, seed: u64) -> Result<Verification> {
+    let joints: Vec<usize> = (0..robot.dof()).collect();
+    verify_design(robot, target, &joints, samples, seed)
+}
+
+/// [`verify`] for the targeted `joints` (0-based, sorted).
+fn verify_design(
+    robot: &Robot,
+    target: SimplifyTarget,
+    joints: &[usize],
+    samples: usize,
+    seed: u64,
+) -> Result<Verification> {
+    let n = robot.dof();
+    let exact = analysis::exact_bounds(robot)?;
+    let mean = &exact.gim_mean;
+    let pairs: Vec<(usize, usize)> = joints.iter().flat_map(|&i| joints.iter().map(move |&j| (i, j))).collect();
+    let scale = pairs.iter().map(|&(i, j)| mean[(i, j)].abs()).fold(0.0, f64::max);
+    let gim_target = target.gim != GimTarget::Any;
+    let weight_scale = robot.gravity().norm() * robot.total_mass() * arm_length_scale(robot);
+    let relative_gravity = |g: f64| if weight_scale > 0.0 { g / weight_scale } else { g };
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5eed);
+    let mut ws = Workspace::new(robot);
+    let (mut max_variation, mut max_coriolis, mut max_gravity) = (0.0f64, 0.0f64, 0.0f64);
+    for s in 0..samples {
+        let q = random_q(robot, &mut rng);
+        if gim_target {
+            let m = dynamics::gim(robot, &mut ws, &q)?.to_dmatrix();
+            for &(i, j) in &pairs {
+                max_variation = max_variation.max((m[(i, j)] - mean[(i, j)]).abs() / scale);
+            }
+            if s % 5 == 0 {
+                let mut qd = vec![0.0f64; n];
+                for &j in joints {
+                    qd[j] = rng.gen_range(-1.0..1.0);
+                }
+                let qd_max = qd.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+                let c = dynamics::coriolis(robot, &mut ws, &q, &qd)?.to_dmatrix();
+                if qd_max > 0.0 {
+                    for &(i, j) in &pairs {
+                        max_coriolis = max_coriolis.max(c[(i, j)].abs() / (scale * qd_max));
+                    }
+                }
+            }
+        }
+        if target.balanced {
+            let g = dynamics::gravity(robot, &mut ws, &q)?;
+            for &j in joints {
+                max_gravity = max_gravity.max(relative_gravity(g[j].abs()));
+            }
+        }
+    }
+    let exact_variation = if gim_target {
+        pairs.iter().map(|&(i, j)| exact.gim_variation[(i, j)] / scale).fold(0.0, f64::max)
+    } else {
+        0.0
+    };
+    let dmin = joints.iter().map(|&i| mean[(i, i)]).fold(f64::INFINITY, f64::min);
+    let max_off_diagonal =
+        pairs.iter().filter(|(i, j)| i != j).map(|&(i, j)| mean[(i, j)].abs() / dmin).fold(0.0, f64::max);
+    let exact_gravity = if target.balanced {
+        joints.iter().map(|&j| relative_gravity(exact.gravity[j])).fold(0.0, f64::max)
+    } else {
+        0.0
+    };
+    let spec = robot.to_spec();
+    let problems: Vec<String> = Robot::check(&spec)
+        .iter()
+        .map(|p| {
+            let level = if p.severity == Severity::Error { "error" } else { "warning" };
+            format!("{level}: {} {}: {}", p.name, p.field, p.message)
+        })
+        .collect();
+    let passed = max_variation <= MAX_VARIATION
+        && exact_variation <= MAX_VARIATION
+        && max_coriolis <= MAX_CORIOLIS
+        && max_gravity <= MAX_GRAVITY
+        && exact_gravity <= MAX_GRAVITY
+        && problems.is_empty()
+        && (target.gim != GimTarget::Decoupled || max_off_diagonal <= MAX_VARIATION);
+    Ok(Verification {
+        samples,
+        max_variation,
+        exact_variation,
+        max_coriolis,
+        max_off_diagonal,
+        max_gravity,
+        exact_gravity,
+        problems,
+        passed,
+    })
+}
+
+fn term(c: f64, i: usize) -> String {
+    if (c - 1.0).abs() < 1e-9 {
+        format!("θ{}", i + 1)
+    } else {
+        format!("{c:.6}·θ{}", i + 1)
+    }
 }
 
 /// Random joint values: revolute over a full turn, prismatic within limits (or ±1 m).
@@ -572,114 +1309,6 @@ fn arm_length_scale(robot: &Robot) -> f64 {
     }
 }
 
-/// A copy of the arm's kinematics with one unit parameter on link k, all others massless.
-fn unit_robot(robot: &Robot, k: usize, p: usize) -> Robot {
-    let zero = Inertial { mass: 0.0, com: Vec3::zero(), inertia: Sym3::zero() };
-    let e = |i: usize| Vec3::from_array(std::array::from_fn(|a| if a == i { 1.0 } else { 0.0 }));
-    let unit = match p {
-        0 => Inertial { mass: 1.0, com: Vec3::zero(), inertia: Sym3::zero() },
-        // m = 1, h = e_i, I_O = 0 (I_C = −(|e|² 1 − e eᵀ)); the unit mass is subtracted later
-        1..=3 => {
-            let c = e(p - 1);
-            let s = Sym3::zero().add_point_mass(&-1.0, &c);
-            Inertial { mass: 1.0, com: c, inertia: s }
-        }
-        _ => {
-            let mut v = [0.0; 6];
-            v[p - 4] = 1.0;
-            Inertial { mass: 0.0, com: Vec3::zero(), inertia: Sym3::new(v[0], v[1], v[2], v[3], v[4], v[5]) }
-        }
-    };
-    let links = robot
-        .links()
-        .iter()
-        .enumerate()
-        .map(|(i, l)| Link { name: l.name.clone(), inertial: if i == k { unit.clone() } else { zero.clone() } })
-        .collect();
-    Robot::from_compiled(
-        robot.name().to_string(),
-        robot.source().to_string(),
-        String::new(),
-        robot.joints().to_vec(),
-        links,
-        robot.gravity().clone(),
-        None,
-        vec![],
-    )
-}
-
-/// The redesigned arm under its own name (`NAME-constant`, `NAME-decoupled`), so reports and
-/// files written from it do not pass for the original.
-fn renamed(robot: Robot, target: SimplifyTarget) -> Result<Robot> {
-    let mut spec = robot.to_spec();
-    spec.name = format!("{}-{target}", spec.name);
-    Robot::new(spec)
-}
-
-/// Regressor columns at configurations: `cols[s][j]` is `∂M/∂π_j` at sample s (n × n).
-fn regressor(robot: &Robot, configs: &[Vec<f64>]) -> Result<Vec<Vec<DMatrix<f64>>>> {
-    let n = robot.dof();
-    let mut out = vec![Vec::with_capacity(10 * n); configs.len()];
-    for k in 0..n {
-        let units: Vec<Robot> = (0..10).map(|p| unit_robot(robot, k, p)).collect();
-        let mut ws = Workspace::new(robot);
-        for (s, q) in configs.iter().enumerate() {
-            let m: Vec<DMatrix<f64>> =
-                units.iter().map(|r| dynamics::gim(r, &mut ws, q).map(|g| g.to_dmatrix())).collect::<Result<_>>()?;
-            for p in 0..10 {
-                out[s].push(if (1..=3).contains(&p) { &m[p] - &m[0] } else { m[p].clone() });
-            }
-        }
-    }
-    Ok(out)
-}
-
-/// The target as rows `A π = 0`, compressed to an orthonormal basis of their row space
-/// (module documentation, step 1).
-fn target_rows(robot: &Robot, target: SimplifyTarget, seed: u64) -> Result<DMatrix<f64>> {
-    let n = robot.dof();
-    let cols = 10 * n;
-    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x7a67);
-    let samples = cols + 10;
-    let configs: Vec<Vec<f64>> = (0..samples).map(|_| random_q(robot, &mut rng)).collect();
-    let reg = regressor(robot, &configs)?;
-    let mut rows: Vec<DVector<f64>> = Vec::new();
-    for r in 0..n {
-        for c in 0..=r {
-            for s in 1..samples {
-                rows.push(DVector::from_fn(cols, |j, _| reg[s][j][(r, c)] - reg[0][j][(r, c)]));
-            }
-            if target == SimplifyTarget::Decoupled && r != c {
-                rows.push(DVector::from_fn(cols, |j, _| reg[0][j][(r, c)]));
-            }
-        }
-    }
-    let mut a = DMatrix::zeros(rows.len(), cols);
-    for (i, row) in rows.iter().enumerate() {
-        a.set_row(i, &row.transpose());
-    }
-    let norms: Vec<f64> = (0..cols).map(|j| a.column(j).norm()).collect();
-    for (j, &nj) in norms.iter().enumerate() {
-        if nj > 0.0 {
-            a.column_mut(j).scale_mut(1.0 / nj);
-        }
-    }
-    let svd = a.svd(false, true);
-    let v_t = svd.v_t.ok_or_else(|| Error::Unsupported("simplify: SVD of the target rows failed".into()))?;
-    let smax = svd.singular_values.max();
-    let keep: Vec<usize> = (0..svd.singular_values.len())
-        .filter(|&i| smax > 0.0 && svd.singular_values[i] > RANK_TOLERANCE * smax)
-        .collect();
-    let mut out = DMatrix::zeros(keep.len(), cols);
-    for (r, &i) in keep.iter().enumerate() {
-        for j in 0..cols {
-            // A = Ã diag(norms) = U Σ Vᵀ diag(norms): the rows Vᵀ diag(norms) span A's row space
-            out[(r, j)] = v_t[(i, j)] * norms[j];
-        }
-    }
-    Ok(out)
-}
-
 /// Pairs of revolute joints whose axes are parallel at several random configurations.
 fn parallel_axis_pairs(robot: &Robot, seed: u64) -> Result<Vec<(usize, usize)>> {
     let n = robot.dof();
@@ -703,71 +1332,6 @@ fn parallel_axis_pairs(robot: &Robot, seed: u64) -> Result<Vec<(usize, usize)>> 
         .flat_map(|i| ((i + 1)..n).map(move |j| (i, j)))
         .filter(|&(i, j)| revolute[i] && revolute[j] && parallel[i][j])
         .collect())
-}
-
-/// Mean GIM over seeded random configurations.
-fn mean_gim(robot: &Robot, samples: usize, seed: u64) -> Result<DMatrix<f64>> {
-    let n = robot.dof();
-    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x3e41);
-    let mut ws = Workspace::new(robot);
-    let mut sum = DMatrix::zeros(n, n);
-    for _ in 0..samples {
-        let q = random_q(robot, &mut rng);
-        sum += dynamics::gim(robot, &mut ws, &q)?.to_dmatrix();
-    }
-    Ok(sum / samples as f64)
-}
-
-/// The built-in verification of a design (module documentation, step 3).
-///
-/// # Errors
-/// Kernel errors (none on a valid model).
-///
-/// ```
-/// use denoc::design::{verify, SimplifyTarget};
-/// let robot = denoc::model::bundled("planar-2r").unwrap();
-/// let v = verify(&robot, SimplifyTarget::Constant, 100, 1).unwrap();
-/// assert!(!v.passed && v.max_variation > 0.1); // the original arm's GIM varies
-/// ```
-pub fn verify(robot: &Robot, target: SimplifyTarget, samples: usize, seed: u64) -> Result<Verification> {
-    let n = robot.dof();
-    let mean = mean_gim(robot, samples, seed)?;
-    let scale = mean.abs().max();
-    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5eed);
-    let mut ws = Workspace::new(robot);
-    let mut max_variation = 0.0f64;
-    let mut max_coriolis = 0.0f64;
-    for s in 0..samples {
-        let q = random_q(robot, &mut rng);
-        let m = dynamics::gim(robot, &mut ws, &q)?.to_dmatrix();
-        max_variation = max_variation.max((m - &mean).abs().max() / scale);
-        if s % 5 == 0 {
-            let qd: Vec<f64> = (0..n).map(|_| rng.gen_range(-1.0..1.0)).collect();
-            let qd_max = qd.iter().fold(0.0f64, |a, x| a.max(x.abs()));
-            let c = dynamics::coriolis(robot, &mut ws, &q, &qd)?.max_abs();
-            if qd_max > 0.0 {
-                max_coriolis = max_coriolis.max(c / (scale * qd_max));
-            }
-        }
-    }
-    let dmin = (0..n).map(|i| mean[(i, i)]).fold(f64::INFINITY, f64::min);
-    let max_off_diagonal = (0..n)
-        .flat_map(|i| (0..n).filter(move |&j| j != i).map(move |j| (i, j)))
-        .map(|(i, j)| mean[(i, j)].abs() / dmin)
-        .fold(0.0, f64::max);
-    let spec = robot.to_spec();
-    let problems: Vec<String> = Robot::check(&spec)
-        .iter()
-        .map(|p| {
-            let level = if p.severity == Severity::Error { "error" } else { "warning" };
-            format!("{level}: {} {}: {}", p.name, p.field, p.message)
-        })
-        .collect();
-    let passed = max_variation <= MAX_VARIATION
-        && max_coriolis <= MAX_CORIOLIS
-        && problems.is_empty()
-        && (target == SimplifyTarget::Constant || max_off_diagonal <= MAX_VARIATION);
-    Ok(Verification { samples, max_variation, max_coriolis, max_off_diagonal, problems, passed })
 }
 
 /// The change table.

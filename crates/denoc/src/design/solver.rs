@@ -32,7 +32,7 @@
 //!   unitarily invariant);
 //! * the projection onto the affine set is exact: `x ↦ x − V Vᵀ (x − x_p)` with V an
 //!   orthonormal basis of the row space of the scaled, row-normalized constraint matrix and
-//!   x_p its minimum-norm solution, both from one SVD (nalgebra, pure Rust) done up front;
+//!   x_p its minimum-norm solution, both from one SVD ([`crate::linalg::svd`], pure Rust) done up front;
 //! * half-space projections are closed-form.
 //!
 //! Arbitrary per-parameter weights (a diagonal metric on π) would make eigenvalue clipping no
@@ -1245,12 +1245,10 @@ fn affine_basis(rows: &DMatrix<f64>, rhs: &DVector<f64>, rank_rtol: f64) -> (DMa
     if rows.nrows() == 0 {
         return (DMatrix::zeros(n, 0), DVector::zeros(n), true);
     }
-    let svd = rows.clone().svd(true, true);
-    let (Some(u), Some(v_t)) = (&svd.u, &svd.v_t) else {
-        // nalgebra always returns both when asked; keep a safe fallback all the same.
-        return (DMatrix::zeros(n, 0), DVector::zeros(n), rhs.norm() == 0.0);
-    };
-    let sigma_max = svd.singular_values.max();
+    // crate::linalg, not nalgebra's svd, which fails on some sparse inputs (see there)
+    let svd = crate::linalg::svd(rows);
+    let (u, v_t) = (&svd.u, &svd.v_t);
+    let sigma_max = svd.singular_values.first().copied().unwrap_or(0.0);
     let kept: Vec<usize> = (0..svd.singular_values.len())
         .filter(|&i| sigma_max > 0.0 && svd.singular_values[i] > rank_rtol * sigma_max)
         .collect();

@@ -1,0 +1,248 @@
+//! `design::simplify` beyond the whole-arm constant target: spatial 2R decoupled, balanced
+//! and combined targets, partial targets (chosen joints, a lumped wrist), per-link rules.
+//! Every design is re-verified here by the f64 kernels, independently of the report.
+
+use denoc::design::{simplify, GimTarget, LinkRule, Lump, SimplifyReport, SimplifyRequest, SimplifyTarget};
+use denoc::dynamics::{self, Workspace};
+use denoc::model::{self, DhConvention, DhRow, DhTable, Inertial};
+use denoc::spatial::{JointKind, Sym3, Vec3};
+use denoc::Robot;
+use nalgebra::DMatrix;
+use rand::{Rng, SeedableRng};
+
+const TOL: f64 = 1e-9;
+
+fn gim_at(robot: &Robot, q: &[f64]) -> DMatrix<f64> {
+    dynamics::gim(robot, &mut Workspace::new(robot), q).unwrap().to_dmatrix()
+}
+
+fn random_configs(n: usize, count: usize, seed: u64) -> Vec<Vec<f64>> {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    (0..count).map(|_| (0..n).map(|_| rng.gen_range(-3.1..3.1)).collect()).collect()
+}
+
+/// Largest deviation of the (block of the) GIM from its value at the first configuration,
+/// relative to its largest entry, by the kernels at fresh configurations.
+fn variation(robot: &Robot, joints: &[usize], configs: &[Vec<f64>]) -> f64 {
+    let block = |m: &DMatrix<f64>| DMatrix::from_fn(joints.len(), joints.len(), |i, j| m[(joints[i], joints[j])]);
+    let m0 = block(&gim_at(robot, &configs[0]));
+    let scale = m0.abs().max();
+    configs.iter().map(|q| (block(&gim_at(robot, q)) - &m0).abs().max() / scale).fold(0.0, f64::max)
+}
+
+fn max_gravity(robot: &Robot, configs: &[Vec<f64>]) -> f64 {
+    let mut ws = Workspace::new(robot);
+    configs
+        .iter()
+        .map(|q| dynamics::gravity(robot, &mut ws, q).unwrap().iter().fold(0.0f64, |a, g| a.max(g.abs())))
+        .fold(0.0, f64::max)
+}
+
+/// A spatial 2R arm, α1 = 90°, with general links.
+fn spatial_2r() -> Robot {
+    let rows = vec![
+        DhRow { a: 0.3, alpha: std::f64::consts::FRAC_PI_2, d: 0.2, theta: 0.0, kind: JointKind::Revolute },
+        DhRow { a: 0.5, alpha: 0.0, d: 0.0, theta: 0.0, kind: JointKind::Revolute },
+    ];
+    let table = DhTable { convention: DhConvention::Standard, rows };
+    let link1 = Inertial {
+        mass: 3.0,
+        com: Vec3::new(-0.1, 0.05, 0.02),
+        inertia: Sym3::new(0.02, 0.03, 0.025, 0.001, 0.002, -0.001),
+    };
+    let link2 = Inertial {
+        mass: 2.0,
+        com: Vec3::new(-0.2, 0.03, -0.04),
+        inertia: Sym3::new(0.01, 0.04, 0.045, 0.002, -0.001, 0.003),
+    };
+    let links = vec![
+        model::dh::DhLink { joint: "j1".into(), link: "l1".into(), inertial: link1, limits: None },
+        model::dh::DhLink { joint: "j2".into(), link: "l2".into(), inertial: link2, limits: None },
+    ];
+    Robot::new(table.to_spec("spatial-2r", "test", &links, Vec3::new(0.0, 0.0, -9.81))).unwrap()
+}
+
+fn feasible(r: &SimplifyReport) -> &Robot {
+    assert!(r.feasible, "{} infeasible: {:?}\n{:?}", r.target, r.reason, r.solver_log);
+    let v = r.verification.as_ref().unwrap();
+    assert!(v.passed && v.samples >= 1000 && v.max_variation <= TOL && v.exact_variation <= TOL, "{v:?}");
+    r.robot.as_ref().unwrap()
+}
+
+#[test]
+fn spatial_2r_decoupled_is_feasible() {
+    let robot = spatial_2r();
+    let r = simplify(&robot, &SimplifyRequest::new(SimplifyTarget::DECOUPLED)).unwrap();
+    let new = feasible(&r);
+    assert!(r.parallel_axes.is_empty());
+    let configs = random_configs(2, 500, 11);
+    assert!(variation(new, &[0, 1], &configs) <= TOL);
+    for q in &configs[..50] {
+        let m = gim_at(new, q);
+        assert!(m[(1, 0)].abs() <= TOL * m[(1, 1)], "{m}");
+    }
+    // the original was neither
+    assert!(variation(&robot, &[0, 1], &configs) > 1e-2);
+    let f = r.factors.as_ref().unwrap();
+    assert!(f.u[(0, 1)].abs() <= TOL, "U of a diagonal GIM is the identity: {}", f.u);
+}
+
+#[test]
+fn puma560_joints_1_to_3_with_the_wrist_lumped_are_feasible() {
+    let robot = model::bundled("puma560").unwrap();
+    let at = vec![0.3, -0.7, 1.1];
+    let request = SimplifyRequest {
+        lump: Some(Lump { keep: 3, at: at.clone() }),
+        ..SimplifyRequest::new(SimplifyTarget::CONSTANT)
+    };
+    let r = simplify(&robot, &request).unwrap();
+    let new = feasible(&r);
+    assert_eq!(new.dof(), 6, "the full arm is returned");
+    assert_eq!(r.gim.as_ref().unwrap().nrows(), 3);
+    // the wrist links are untouched
+    for k in 3..6 {
+        assert_eq!(new.links()[k].inertial, robot.links()[k].inertial, "link {}", k + 1);
+    }
+    // independently: the full new arm, wrist locked at `at`, has a constant 3x3 block
+    let configs: Vec<Vec<f64>> =
+        random_configs(3, 300, 5).into_iter().map(|q| q.into_iter().chain(at.iter().copied()).collect()).collect();
+    assert!(variation(new, &[0, 1, 2], &configs) <= TOL);
+    assert!(variation(&robot, &[0, 1, 2], &configs) > 1e-2);
+    // with the wrist moving, it is not (the wrist is not part of the target)
+    let moving = random_configs(6, 50, 6);
+    assert!(variation(new, &[0, 1, 2], &moving) > 1e-6);
+}
+
+#[test]
+fn puma560_constant_offers_the_lumped_wrist_as_verified_alternative() {
+    let robot = model::bundled("puma560").unwrap();
+    let r = simplify(&robot, &SimplifyRequest::new(SimplifyTarget::CONSTANT)).unwrap();
+    assert!(!r.feasible);
+    let alt = r.alternatives.iter().find(|a| a.options.as_deref().is_some_and(|o| o.contains("--lump 4-6"))).unwrap();
+    assert!(alt.verified && alt.max_variation.unwrap() <= TOL, "{alt:?}");
+    assert_eq!(alt.gim.as_ref().unwrap().nrows(), 3);
+}
+
+#[test]
+fn fig3_balanced_and_constant_balanced() {
+    let robot = model::bundled("saha2006-fig3").unwrap();
+    let configs = random_configs(3, 500, 21);
+    assert!(max_gravity(&robot, &configs) > 1.0, "the original arm is not balanced");
+
+    let r = simplify(&robot, &SimplifyRequest::new(SimplifyTarget::BALANCED)).unwrap();
+    let new = feasible_balanced(&r);
+    let weight = 9.81 * new.total_mass();
+    assert!(max_gravity(new, &configs) <= TOL * weight, "{}", max_gravity(new, &configs));
+
+    let both = SimplifyTarget { gim: GimTarget::Constant, balanced: true };
+    let r = simplify(&robot, &SimplifyRequest::new(both)).unwrap();
+    let new = feasible(&r);
+    assert!(max_gravity(new, &configs) <= TOL * 9.81 * new.total_mass());
+    assert!(variation(new, &[0, 1, 2], &configs) <= TOL);
+    assert!(r.verification.as_ref().unwrap().exact_gravity <= TOL);
+    assert_eq!(new.name(), "saha2006-fig3-constant-balanced");
+}
+
+fn feasible_balanced(r: &SimplifyReport) -> &Robot {
+    assert!(r.feasible, "{} infeasible: {:?}\n{:?}", r.target, r.reason, r.solver_log);
+    let v = r.verification.as_ref().unwrap();
+    assert!(v.passed && v.max_gravity <= TOL && v.exact_gravity <= TOL, "{v:?}");
+    r.robot.as_ref().unwrap()
+}
+
+#[test]
+fn a_prismatic_joint_along_gravity_cannot_be_balanced() {
+    let robot = model::bundled("scara").unwrap();
+    let has_vertical_prismatic = robot.joints().iter().any(|j| j.kind == JointKind::Prismatic);
+    assert!(has_vertical_prismatic);
+    let r = simplify(&robot, &SimplifyRequest::new(SimplifyTarget::BALANCED)).unwrap();
+    assert!(!r.feasible);
+    let reason = r.reason.unwrap();
+    assert!(reason.contains("is prismatic and its axis is not always perpendicular to gravity"), "{reason}");
+}
+
+#[test]
+fn partial_target_on_chosen_joints() {
+    let robot = model::bundled("saha2006-fig3").unwrap();
+    let request = SimplifyRequest { joints: Some(vec![1, 2]), ..SimplifyRequest::new(SimplifyTarget::CONSTANT) };
+    let r = simplify(&robot, &request).unwrap();
+    let new = feasible(&r);
+    assert_eq!(r.joints, vec![1, 2]);
+    let configs = random_configs(3, 500, 8);
+    assert!(variation(new, &[1, 2], &configs) <= TOL);
+    // the block target asks less than the whole: the added mass is not larger
+    let whole = simplify(&robot, &SimplifyRequest::new(SimplifyTarget::CONSTANT)).unwrap();
+    assert!(r.added_mass <= whole.added_mass + 1e-9, "{} vs {}", r.added_mass, whole.added_mass);
+}
+
+#[test]
+fn link_rules_hold_what_they_say() {
+    let robot = model::bundled("saha2006-fig3").unwrap();
+    // link 1 fixed: nothing about it changes
+    let request = SimplifyRequest { links: vec![LinkRule::fixed(0)], ..SimplifyRequest::new(SimplifyTarget::CONSTANT) };
+    let r = simplify(&robot, &request).unwrap();
+    let new = feasible(&r);
+    assert_eq!(new.links()[0].inertial.mass, robot.links()[0].inertial.mass);
+    let (a, b) = (&new.spatial_inertias()[0], &robot.spatial_inertias()[0]);
+    assert!((a.h.clone() - b.h.clone()).norm() <= 1e-12 && (a.inertia.zz - b.inertia.zz).abs() <= 1e-12);
+
+    // link 3 may only move its mass centre and inertia, not its mass (free mode only)
+    let mut rule = LinkRule::new(2);
+    rule.mass = false;
+    let request = SimplifyRequest { links: vec![rule], ..SimplifyRequest::new(SimplifyTarget::CONSTANT) };
+    let r = simplify(&robot, &request).unwrap();
+    let new = feasible(&r);
+    assert!((new.links()[2].inertial.mass - robot.links()[2].inertial.mass).abs() <= 1e-12);
+
+    // a mass-centre box that excludes axis 3 for link 3 makes the target infeasible
+    let mut rule = LinkRule::new(2);
+    rule.com_box = Some([[0.05, 0.5], [-0.5, 0.5], [-0.5, 0.5]]);
+    let request = SimplifyRequest { links: vec![rule], ..SimplifyRequest::new(SimplifyTarget::CONSTANT) };
+    let r = simplify(&robot, &request).unwrap();
+    assert!(!r.feasible, "{:?}", r.changes);
+    assert!(r.reason.unwrap().contains("link 3"));
+
+    // mass centre held, mass free: h = m c₀ on link 2
+    let mut rule = LinkRule::new(1);
+    rule.com = false;
+    rule.inertia = false;
+    let request = SimplifyRequest { links: vec![rule], ..SimplifyRequest::new(SimplifyTarget::CONSTANT) };
+    let r = simplify(&robot, &request).unwrap();
+    if r.feasible {
+        let (c, c0) = (&r.robot.as_ref().unwrap().links()[1].inertial, &robot.links()[1].inertial);
+        assert!((c.com.clone() - c0.com.clone()).norm() <= 1e-9 && (c.inertia.zz - c0.inertia.zz).abs() <= 1e-9);
+    } else {
+        assert!(r.reason.is_some());
+    }
+
+    // inconsistent: inertia held while the mass centre moves
+    let mut rule = LinkRule::new(1);
+    rule.inertia = false;
+    let request = SimplifyRequest { links: vec![rule], ..SimplifyRequest::new(SimplifyTarget::CONSTANT) };
+    let err = simplify(&robot, &request).unwrap_err().to_string();
+    assert!(err.contains("link 2") && err.contains("not a linear"), "{err}");
+}
+
+#[test]
+fn bad_requests_are_refused() {
+    let robot = model::bundled("planar-2r").unwrap();
+    let with = |f: &dyn Fn(&mut SimplifyRequest)| {
+        let mut r = SimplifyRequest::new(SimplifyTarget::CONSTANT);
+        f(&mut r);
+        simplify(&robot, &r)
+    };
+    assert!(with(&|r| r.joints = Some(vec![5])).is_err());
+    assert!(with(&|r| r.joints = Some(vec![])).is_err());
+    assert!(with(&|r| r.lump = Some(Lump { keep: 2, at: vec![] })).is_err());
+    assert!(with(&|r| r.lump = Some(Lump { keep: 1, at: vec![f64::NAN] })).is_err());
+    assert!(with(&|r| r.links = vec![LinkRule::new(7)]).is_err());
+    assert!(with(&|r| {
+        let mut rule = LinkRule::new(0);
+        rule.weight = Some(-1.0);
+        r.links = vec![rule];
+    })
+    .is_err());
+    assert!(SimplifyTarget::parse("constant,decoupled").is_err());
+    assert!(SimplifyTarget::parse("").is_err());
+    assert_eq!(SimplifyTarget::parse("decoupled+balanced").unwrap().to_string(), "decoupled+balanced");
+}

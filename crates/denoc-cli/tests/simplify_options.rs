@@ -152,20 +152,24 @@ fn fig3_constant_on_joints_2_and_3() {
 
 #[test]
 fn fig3_decoupled_on_joints_2_and_3_labels_each_matrix_by_its_own_joints() {
-    // the coordinate-change alternative's GIM is the 2×2 block of joints 2-3, the lumped one
-    // the 2×2 GIM of joints 1-2: matrices smaller than the arm (once a panic)
+    // the coordinate-change alternative's GIM is the 2×2 block of joints 2-3: a matrix
+    // smaller than the arm (once a panic); with parallel axes no lumped alternative is offered
     let run = denoc(["simplify", "saha2006-fig3", "--target", "decoupled", "--joints", "2-3"]).expect_code(1);
     let text = run.stdout;
     assert!(text.contains("target on joints 2-3\n"), "{text}");
     assert!(text.contains("φ3 = θ2 + θ3"), "{text}");
-    assert!(text.contains("ask for it with: denoc simplify saha2006-fig3 --target decoupled --lump 3"), "{text}");
-    // the column headers of each "constant GIM of that design" table, in order
-    let heads: Vec<Vec<&str>> = text
-        .split("constant GIM of that design (kg·m²):\n")
-        .skip(1)
-        .map(|t| t.lines().next().unwrap().split_whitespace().collect())
-        .collect();
-    assert_eq!(heads, [vec!["joint2", "joint3"], vec!["joint1", "joint2"]], "{text}");
+    assert!(!text.contains("--lump"), "{text}");
+    let heads = |text: &str| -> Vec<Vec<String>> {
+        text.split("constant GIM of that design (kg·m²):\n")
+            .skip(1)
+            .map(|t| t.lines().next().unwrap().split_whitespace().map(String::from).collect())
+            .collect()
+    };
+    assert_eq!(heads(&text), [vec!["joint2", "joint3"]], "{text}");
+    // the lumped alternative of the PUMA 560: the 3×3 GIM of joints 1-3
+    let text = denoc(["simplify", "puma560", "--target", "constant"]).expect_code(1).stdout;
+    assert!(text.contains("ask for it with: denoc simplify puma560 --target constant --lump 4-6"), "{text}");
+    assert_eq!(heads(&text), [vec!["joint1", "joint2", "joint3"]], "{text}");
 }
 
 #[test]

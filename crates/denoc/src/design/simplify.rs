@@ -635,10 +635,13 @@ pub fn simplify(robot: &Robot, request: &SimplifyRequest) -> Result<SimplifyRepo
             if request.target.gim == GimTarget::Decoupled {
                 report.alternatives.extend(decoupled_alternatives(robot, request, &parallel_axes)?);
             }
-            if let Some(alt) = lumped_alternative(robot, request, &forced_degenerate)? {
-                report.alternatives.push(alt);
+            // with parallel axes no realizable design lowers the off-diagonal mean, and the
+            // degenerate links follow from them: the coordinate change is the alternative
+            let hopeless = request.target.gim == GimTarget::Decoupled && !parallel_axes.is_empty();
+            if !hopeless {
+                report.alternatives.extend(lumped_alternative(robot, request, &forced_degenerate)?);
             }
-            if let Some(pi) = nearest {
+            if let Some(pi) = nearest.filter(|_| !hopeless) {
                 report.alternatives.extend(nearest_alternative(&work, request, &joints, &pi)?);
             }
         }
@@ -872,6 +875,15 @@ fn unbalanceable_prismatic(work: &Robot, joints: &[usize], request: &SimplifyReq
     Ok(out)
 }
 
+/// `link 3` or `links 3..6` (1-based, inclusive).
+fn span(what: &str, first: usize, last: usize) -> String {
+    if first == last {
+        format!("{what} {first}")
+    } else {
+        format!("{what}s {first}..{last}")
+    }
+}
+
 /// The reason text of an infeasible target.
 fn reason_text(
     robot: &Robot,
@@ -886,14 +898,13 @@ fn reason_text(
         for &(i, j) in parallel {
             lines.push(format!(
                 "joints {} and {} have parallel axes at every configuration, so element ({}, {}) can never be \
-                 identically zero: its mean over the configurations is the composite inertia of links {}..{} about \
-                 axis {}, positive for any non-degenerate arm",
+                 identically zero: its mean over the configurations is the composite inertia of {} about axis {}, \
+                 positive for any non-degenerate arm",
                 i + 1,
                 j + 1,
                 j + 1,
                 i + 1,
-                j + 1,
-                robot.dof(),
+                span("link", j + 1, robot.dof()),
                 j + 1
             ));
         }
@@ -901,10 +912,9 @@ fn reason_text(
     for &i in unbalanceable {
         lines.push(format!(
             "joint {} is prismatic and its axis is not always perpendicular to gravity: its gravity force is the \
-             weight of links {}..{} along the axis, zero only if they are massless",
+             weight of {} along the axis, zero only if they are massless",
             i + 1,
-            i + 1,
-            robot.dof()
+            span("link", i + 1, robot.dof())
         ));
     }
     let names = |ks: &[usize]| {
@@ -969,8 +979,9 @@ fn lumped_alternative(robot: &Robot, request: &SimplifyRequest, degenerate: &[us
     Ok(Some(if report.feasible {
         Alternative {
             summary: format!(
-                "with {what}, the {} target on joints 1-{first} is feasible ({}), verified",
+                "with {what}, the {} target on {} is feasible ({}), verified",
                 request.target,
+                span("joint", 1, first),
                 report.mode.map(|m| m.to_string()).unwrap_or_default()
             ),
             options: Some(options),

@@ -239,6 +239,10 @@ fn malformed_options_exit_2_naming_the_flag_and_write_nothing() {
         ("saha2006-fig3", &["--target", "constant", "--max-added-mass", "-3"], &["--max-added-mass", "-3"]),
         ("saha2006-fig3", &["--target", "constant", "--max-added-mass", "2:inf"], &["--max-added-mass", "inf"]),
         ("saha2006-fig3", &["--target", "constant", "--samples", "0"], &["--samples"]),
+        ("planar-2r", &["--target", "constant", "--elements", "3:1"], &["--elements 3:1", "2 joints"]),
+        ("planar-2r", &["--target", "constant", "--elements", "2-1"], &["--elements", "ROW:COL"]),
+        ("planar-2r", &["--target", "constant", "--elements", "2:0"], &["--elements", "joint 0"]),
+        ("planar-2r", &["--target", "constant", "--elements", "2:1", "--joints", "1"], &["--elements", "--joints"]),
     ];
     for (model, rest, words) in cases {
         let mut args = vec!["simplify", model];
@@ -277,4 +281,16 @@ fn added_mass_bounds_per_link_take_precedence_and_samples_are_used() {
     // nothing may be added: infeasible
     denoc(["simplify", "saha2006-fig3", "--target", "constant", "--counter-masses-only", "--max-added-mass", "0"])
         .expect_code(1);
+}
+
+#[test]
+fn element_target_on_fig3() {
+    let j = denoc(["simplify", "saha2006-fig3", "--target", "decoupled", "--elements", "2:1,3:1", "--json"])
+        .expect_code(0)
+        .json();
+    assert_eq!(j["elements"], serde_json::json!([[2, 1], [3, 1]]), "{j}");
+    assert!(j["verification"]["exact_variation"].as_f64().unwrap() <= 1e-9, "{j}");
+    let text =
+        denoc(["simplify", "saha2006-fig3", "--target", "decoupled", "--elements", "2:1,3:1"]).expect_code(0).stdout;
+    assert!(text.contains("target on the elements i21, i31") && text.contains("Coriolis not checked"), "{text}");
 }

@@ -246,3 +246,58 @@ fn bad_requests_are_refused() {
     assert!(SimplifyTarget::parse("").is_err());
     assert_eq!(SimplifyTarget::parse("decoupled+balanced").unwrap().to_string(), "decoupled+balanced");
 }
+
+#[test]
+fn partial_target_on_chosen_elements() {
+    // Fig. 3: i21 = i31 = 0 needs far less than a constant GIM
+    let robot = model::bundled("saha2006-fig3").unwrap();
+    let request =
+        SimplifyRequest { elements: Some(vec![(1, 0), (2, 0)]), ..SimplifyRequest::new(SimplifyTarget::DECOUPLED) };
+    let r = simplify(&robot, &request).unwrap();
+    let new = feasible(&r);
+    assert_eq!(r.elements, vec![(1, 0), (2, 0)]);
+    let configs = random_configs(3, 300, 13);
+    let scale = gim_at(new, &configs[0]).amax();
+    for q in &configs {
+        let m = gim_at(new, q);
+        assert!(m[(1, 0)].abs() <= TOL * scale && m[(2, 0)].abs() <= TOL * scale, "{m}");
+    }
+    // the rest of the GIM still varies: only the two elements were asked for
+    assert!(variation(new, &[0, 1, 2], &configs) > 1e-3);
+
+    // PUMA 560: the diagonal elements of joints 2 and 3 constant, although the whole GIM cannot be
+    let puma = model::bundled("puma560").unwrap();
+    let request =
+        SimplifyRequest { elements: Some(vec![(1, 1), (2, 2)]), ..SimplifyRequest::new(SimplifyTarget::CONSTANT) };
+    let r = simplify(&puma, &request).unwrap();
+    let new = feasible(&r);
+    let configs = random_configs(6, 300, 14);
+    for k in [1, 2] {
+        let m0 = gim_at(new, &configs[0])[(k, k)];
+        for q in &configs {
+            assert!((gim_at(new, q)[(k, k)] - m0).abs() <= TOL * m0, "i{}{}", k + 1, k + 1);
+        }
+    }
+    // joints and elements together are refused
+    let both = SimplifyRequest { joints: Some(vec![0]), ..request };
+    assert!(simplify(&puma, &both).is_err());
+}
+
+#[test]
+fn puma560_reason_names_the_elements_that_stay_varying() {
+    let robot = model::bundled("puma560").unwrap();
+    let r = simplify(&robot, &SimplifyRequest::new(SimplifyTarget::CONSTANT)).unwrap();
+    let reason = r.reason.unwrap();
+    assert!(reason.contains("the elements that stay varying at the nearest realizable design: i"), "{reason}");
+    let nearest = r.alternatives.iter().find(|a| !a.varying_elements.is_empty()).unwrap();
+    // largest first, and every listed element is one that varies on the original arm (its
+    // exact-coefficient bound there is not zero)
+    assert!(nearest.varying_elements.windows(2).all(|w| w[0].1 >= w[1].1));
+    let original = denoc::analysis::exact_bounds(&robot).unwrap();
+    let scale = original.gim_mean.amax();
+    for &((r, c), _) in &nearest.varying_elements {
+        assert!(original.gim_variation[(r, c)] > 1e-6 * scale, "i{}{}", r + 1, c + 1);
+    }
+    // i66 (link 6 about its own axis) is constant on every arm: never listed
+    assert!(!nearest.varying_elements.iter().any(|&(e, _)| e == (5, 5)));
+}

@@ -41,6 +41,10 @@ pub struct SimplifyArgs {
     /// posed on: joints 1..k-1 with --lump k-n)
     #[arg(long, value_name = "LIST", value_parser = joint_list)]
     joints: Option<JointList>,
+    /// Partial target: only these GIM elements, as ROW:COL pairs (1-based, either order), e.g.
+    /// 2:1,3:2 — constant, and zero for decoupled; not with --joints
+    #[arg(long, value_name = "R:C,...", value_parser = element_list, conflicts_with = "joints")]
+    elements: Option<ElementList>,
     /// Lock joints k..n (e.g. 4-6, or 6) and lump their links into one rigid payload on link
     /// k-1; the target is posed on joints 1..k-1 (k >= 2, the range ends at the last joint)
     #[arg(long, value_name = "RANGE", value_parser = lump_range)]
@@ -136,6 +140,24 @@ pub struct MaxAddedMass {
 pub struct JointList {
     ranges: Vec<(usize, usize)>,
     text: String,
+}
+
+/// The argument of `--elements`: 1-based (row, column) pairs, checked against the arm later.
+#[derive(Clone, Debug)]
+pub struct ElementList {
+    pairs: Vec<(usize, usize)>,
+    text: String,
+}
+
+fn element_list(text: &str) -> Result<ElementList, String> {
+    let mut pairs = Vec::new();
+    for piece in text.split(',') {
+        let Some((r, c)) = piece.split_once(':') else {
+            return Err(format!("'{piece}' is not an element: write ROW:COL, e.g. 3:2"));
+        };
+        pairs.push((number(r, "joint")?, number(c, "joint")?));
+    }
+    Ok(ElementList { pairs, text: text.to_string() })
 }
 
 /// The argument of `--lump`: 1-based `first..=last`, `first >= 2`.
@@ -369,6 +391,12 @@ fn request(robot: &Robot, args: &SimplifyArgs) -> anyhow::Result<SimplifyRequest
         joints.dedup();
         req.joints = Some(joints);
     }
+    if let Some(list) = &args.elements {
+        if let Some(&(r, c)) = list.pairs.iter().find(|&&(r, c)| r.max(c) > posed) {
+            bail!("--elements {}: element {r}:{c} does not exist: {}", list.text, posed_on("joint"));
+        }
+        req.elements = Some(list.pairs.iter().map(|&(r, c)| (r - 1, c - 1)).collect());
+    }
     // every link any option names, checked, then one rule per link
     let named = args
         .link
@@ -483,6 +511,7 @@ fn alternative_json(a: &Alternative) -> Value {
         "factors": a.factors.as_ref().map(factors_json),
         "max_off_diagonal": a.max_off_diagonal,
         "max_variation": a.max_variation,
+        "varying_elements": a.varying_elements.iter().map(|&((r, c), v)| json!({"row": r + 1, "col": c + 1, "variation": v})).collect::<Vec<_>>(),
         "verified": a.verified,
     })
 }
@@ -501,6 +530,7 @@ fn to_json(robot: &Robot, r: &SimplifyReport, output: Option<&str>) -> Value {
         "output": output,
         "model": robot.name(),
         "joints": r.joints.iter().map(|j| j + 1).collect::<Vec<_>>(),
+        "elements": r.elements.iter().map(|&(i, j)| [i + 1, j + 1]).collect::<Vec<_>>(),
         "lump": r.lump.as_ref().map(|l| json!({
             "joints": ((l.keep + 1)..=robot.dof()).collect::<Vec<_>>(),
             "at": l.at,
@@ -593,7 +623,10 @@ fn sym_text(s: &Sym3) -> String {
 fn partial_text(robot: &Robot, r: &SimplifyReport) -> String {
     let n = robot.dof();
     let mut s = String::new();
-    if r.joints.len() < n {
+    if !r.elements.is_empty() {
+        let e: Vec<String> = r.elements.iter().map(|&(i, j)| format!("i{}{}", i + 1, j + 1)).collect();
+        s += &format!("target on the elements {}\n", e.join(", "));
+    } else if r.joints.len() < n {
         s += &format!("target on {}\n", joints_word(&r.joints));
     }
     if let Some(l) = &r.lump {
@@ -619,12 +652,15 @@ fn verification_text(r: &SimplifyReport) -> String {
     };
     let mut s = String::new();
     if r.target.gim != GimTarget::Any {
+        let coriolis = if r.elements.is_empty() {
+            format!("Coriolis {} (relative)", num(v.max_coriolis))
+        } else {
+            "Coriolis not checked (an element target does not imply it vanishes)".to_string()
+        };
         s += &format!(
-            "verified: GIM variation {} (relative, {} random configurations), Coriolis {} (relative), {} validation \
-             problem(s)\n",
+            "verified: GIM variation {} (relative, {} random configurations), {coriolis}, {} validation problem(s)\n",
             num(v.max_variation),
             v.samples,
-            num(v.max_coriolis),
             v.problems.len()
         );
         s += &format!(

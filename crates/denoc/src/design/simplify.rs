@@ -246,6 +246,10 @@ pub struct SimplifyRequest {
     pub target: SimplifyTarget,
     /// Partial target: only these joints (0-based; `None`: every joint of the target arm).
     pub joints: Option<Vec<usize>>,
+    /// Partial target: only these GIM elements (row, column; 0-based, either order) —
+    /// constant, and zero off the diagonal for `decoupled`. Excludes `joints`; a balance
+    /// target then applies to every joint.
+    pub elements: Option<Vec<(usize, usize)>>,
     /// Partial target: the distal joints locked as a rigid payload.
     pub lump: Option<Lump>,
     /// Per-link freedoms, bounds and weights (links without a rule: everything may change).
@@ -276,6 +280,7 @@ impl SimplifyRequest {
         SimplifyRequest {
             target,
             joints: None,
+            elements: None,
             lump: None,
             links: Vec::new(),
             samples: 1000,
@@ -373,7 +378,8 @@ pub struct Verification {
     /// coefficients ([`crate::analysis::exact_bounds`]).
     pub exact_variation: f64,
     /// Largest `|C(q, θ̇)_ij|` over the targeted joints relative to `max|M̄| · max|θ̇|`, at
-    /// random rates of those joints; 0 without a GIM target.
+    /// random rates of those joints; 0 without a GIM target and for an element target (which
+    /// does not imply vanishing Coriolis terms).
     pub max_coriolis: f64,
     /// For `decoupled`: the largest targeted off-diagonal entry of M̄ relative to its smallest
     /// diagonal one (the exact constant coefficients).
@@ -427,6 +433,11 @@ pub struct Alternative {
     pub max_off_diagonal: Option<f64>,
     /// Verified GIM variation of that design (relative, as [`Verification::max_variation`]).
     pub max_variation: Option<f64>,
+    /// For the nearest realizable design: the targeted elements (row ≥ column, 0-based) that
+    /// still vary there, with the bound of their variation from the exact coefficients
+    /// (relative, as [`Verification::exact_variation`]), largest first — the elements that
+    /// cannot be made constant with realizable links.
+    pub varying_elements: Vec<((usize, usize), f64)>,
     /// Checked by the f64 kernels: a design meeting a (partial) target passed its verification,
     /// a coordinate change diagonalized the GIM at random configurations, the nearest design's
     /// residual variation was measured.
@@ -440,6 +451,8 @@ pub struct SimplifyReport {
     pub target: SimplifyTarget,
     /// The targeted joints, 0-based (of the lumped arm for a lump).
     pub joints: Vec<usize>,
+    /// The targeted elements (row ≥ column, 0-based) of an element target; empty otherwise.
+    pub elements: Vec<(usize, usize)>,
     /// The lump asked, if any.
     pub lump: Option<Lump>,
     /// A design meeting the target was found and verified.
@@ -509,6 +522,7 @@ pub fn simplify(robot: &Robot, request: &SimplifyRequest) -> Result<SimplifyRepo
     };
     let n = work.dof();
     let joints = targeted_joints(&work, request.joints.as_deref())?;
+    let scope = Scope::new(&work, &joints, request.elements.as_deref(), request.joints.is_some())?;
     for rule in &request.links {
         if rule.link >= n {
             return Err(Error::Unsupported(format!(
@@ -519,14 +533,12 @@ pub fn simplify(robot: &Robot, request: &SimplifyRequest) -> Result<SimplifyRepo
         }
     }
     let pi0 = robot_parameters(&work);
-    let rows = target_rows(&work, request.target, &joints)?;
+    let rows = target_rows(&work, request.target, &scope)?;
     let (rule_a, rule_b) = rule_rows(&work, &request.links)?;
     let a = stack(&[&rows, &rule_a]);
     let b = DVector::from_iterator(a.nrows(), std::iter::repeat(0.0).take(rows.nrows()).chain(rule_b.iter().copied()));
-    let parallel_axes: Vec<(usize, usize)> = parallel_axis_pairs(&work, request.seed)?
-        .into_iter()
-        .filter(|(i, j)| joints.contains(i) && joints.contains(j))
-        .collect();
+    let parallel_axes: Vec<(usize, usize)> =
+        parallel_axis_pairs(&work, request.seed)?.into_iter().filter(|&(i, j)| scope.pairs.contains(&(j, i))).collect();
     let length = arm_length_scale(&work);
 
     let mut solver_log = Vec::new();
@@ -569,7 +581,7 @@ pub fn simplify(robot: &Robot, request: &SimplifyRequest) -> Result<SimplifyRepo
             solver_log.push(format!("{mode}: the design does not compile as a model"));
             continue;
         };
-        let verification = verify_design(&new_work, request.target, &joints, request.samples, request.seed)?;
+        let verification = verify_design(&new_work, request.target, &scope, request.samples, request.seed)?;
         if verification.passed {
             found = Some((mode, new_work, verification, pi));
             break;
@@ -590,6 +602,7 @@ pub fn simplify(robot: &Robot, request: &SimplifyRequest) -> Result<SimplifyRepo
     let mut report = SimplifyReport {
         target: request.target,
         joints: joints.clone(),
+        elements: if scope.elements { scope.pairs.iter().copied().filter(|(r, c)| r >= c).collect() } else { vec![] },
         lump: request.lump.clone(),
         feasible: false,
         mode: None,
@@ -632,7 +645,7 @@ pub fn simplify(robot: &Robot, request: &SimplifyRequest) -> Result<SimplifyRepo
             let unbalanceable = unbalanceable_prismatic(&work, &joints, request)?;
             report.reason =
                 Some(reason_text(&work, request.target, &parallel_axes, &forced_degenerate, &blocking, &unbalanceable));
-            if request.target.gim == GimTarget::Decoupled {
+            if request.target.gim == GimTarget::Decoupled && !scope.elements {
                 report.alternatives.extend(decoupled_alternatives(robot, request, &parallel_axes)?);
             }
             // with parallel axes no realizable design lowers the off-diagonal mean, and the
@@ -642,7 +655,18 @@ pub fn simplify(robot: &Robot, request: &SimplifyRequest) -> Result<SimplifyRepo
                 report.alternatives.extend(lumped_alternative(robot, request, &forced_degenerate)?);
             }
             if let Some(pi) = nearest.filter(|_| !hopeless) {
-                report.alternatives.extend(nearest_alternative(&work, request, &joints, &pi)?);
+                report.alternatives.extend(nearest_alternative(&work, request, &scope, &pi)?);
+            }
+            let varying: Vec<String> = report
+                .alternatives
+                .iter()
+                .flat_map(|a| a.varying_elements.iter().map(|&((r, c), _)| format!("i{}{}", r + 1, c + 1)))
+                .collect();
+            if let (Some(reason), false) = (report.reason.as_mut(), varying.is_empty()) {
+                *reason += &format!(
+                    "; the elements that stay varying at the nearest realizable design: {}",
+                    varying.join(", ")
+                );
             }
         }
     }
@@ -668,6 +692,61 @@ fn targeted_joints(work: &Robot, joints: Option<&[usize]>) -> Result<Vec<usize>>
     out.sort_unstable();
     out.dedup();
     Ok(out)
+}
+
+/// What a (partial) target covers: the joints whose gravity and Coriolis terms are checked
+/// and the GIM elements, as ordered pairs (both orders of every element).
+#[derive(Clone, Debug)]
+struct Scope {
+    joints: Vec<usize>,
+    pairs: Vec<(usize, usize)>,
+    /// An element target (not a block): Coriolis terms are not implied, not checked.
+    elements: bool,
+}
+
+impl Scope {
+    fn new(work: &Robot, joints: &[usize], elements: Option<&[(usize, usize)]>, joints_given: bool) -> Result<Scope> {
+        let n = work.dof();
+        let Some(list) = elements else {
+            let pairs = joints.iter().flat_map(|&i| joints.iter().map(move |&j| (i, j))).collect();
+            return Ok(Scope { joints: joints.to_vec(), pairs, elements: false });
+        };
+        if joints_given {
+            return Err(Error::Unsupported(
+                "simplify: give either chosen joints or chosen elements as the partial target, not both".into(),
+            ));
+        }
+        if list.is_empty() {
+            return Err(Error::Unsupported("simplify: the element list of a partial target is empty".into()));
+        }
+        if let Some(&(r, c)) = list.iter().find(|&&(r, c)| r >= n || c >= n) {
+            return Err(Error::Unsupported(format!(
+                "simplify: the partial target names element i{}{}, but the arm the target is posed on has {n} joints",
+                r + 1,
+                c + 1
+            )));
+        }
+        let mut pairs: Vec<(usize, usize)> = list.iter().flat_map(|&(r, c)| [(r, c), (c, r)]).collect();
+        pairs.sort_unstable();
+        pairs.dedup();
+        Ok(Scope { joints: (0..n).collect(), pairs, elements: true })
+    }
+
+    /// The scale variations are relative to: the largest entry of the mean GIM over the
+    /// targeted block, or over the whole GIM for an element target (whose elements may all be
+    /// zero); 1 for a massless arm.
+    fn scale(&self, mean: &DMatrix<f64>) -> f64 {
+        let s = if self.elements {
+            mean.amax()
+        } else {
+            self.pairs.iter().map(|&(i, j)| mean[(i, j)].abs()).fold(0.0, f64::max)
+        };
+        if s > 0.0 {
+            s
+        } else {
+            1.0
+        }
+    }
 }
 
 /// The link options of one rule (mass, first moment and inertia holds, bounds, weight).
@@ -771,15 +850,21 @@ fn stack(parts: &[&DMatrix<f64>]) -> DMatrix<f64> {
 
 /// The target as homogeneous rows `A π = 0` (exact Fourier coefficients), compressed to an
 /// orthonormal basis of their row space (module documentation, step 1).
-fn target_rows(work: &Robot, target: SimplifyTarget, joints: &[usize]) -> Result<DMatrix<f64>> {
+fn target_rows(work: &Robot, target: SimplifyTarget, scope: &Scope) -> Result<DMatrix<f64>> {
     let n = work.dof();
+    let joints = &scope.joints;
     let all = joints.len() == n;
     let mut parts = Vec::new();
+    let decoupled = target.gim == GimTarget::Decoupled;
     let gim_target = match (target.gim, all) {
         (GimTarget::Any, _) => None,
+        _ if scope.elements => Some(Target::Elements {
+            elements: scope.pairs.iter().copied().filter(|(r, c)| r >= c).collect(),
+            zero: decoupled,
+        }),
         (GimTarget::Constant, true) => Some(Target::Constant),
         (GimTarget::Decoupled, true) => Some(Target::Decoupled),
-        (g, false) => Some(Target::Block { joints: joints.to_vec(), decoupled: g == GimTarget::Decoupled }),
+        (_, false) => Some(Target::Block { joints: joints.to_vec(), decoupled }),
     };
     if let Some(t) = gim_target {
         parts.push(analysis::invariance_system(work, &t)?.a);
@@ -991,6 +1076,7 @@ fn lumped_alternative(robot: &Robot, request: &SimplifyRequest, degenerate: &[us
             factors: None,
             max_off_diagonal: None,
             max_variation: report.verification.as_ref().map(|v| v.max_variation),
+            varying_elements: vec![],
             verified: true,
         }
     } else {
@@ -1007,6 +1093,7 @@ fn lumped_alternative(robot: &Robot, request: &SimplifyRequest, degenerate: &[us
             factors: None,
             max_off_diagonal: None,
             max_variation: None,
+            varying_elements: vec![],
             verified: false,
         }
     }))
@@ -1017,7 +1104,7 @@ fn lumped_alternative(robot: &Robot, request: &SimplifyRequest, degenerate: &[us
 fn nearest_alternative(
     work: &Robot,
     request: &SimplifyRequest,
-    joints: &[usize],
+    scope: &Scope,
     pi: &DVector<f64>,
 ) -> Result<Option<Alternative>> {
     if request.target.gim == GimTarget::Any {
@@ -1027,8 +1114,8 @@ fn nearest_alternative(
         return Ok(None);
     };
     let samples = request.samples.min(200);
-    let before = verify_design(work, request.target, joints, samples, request.seed)?;
-    let after = verify_design(&near, request.target, joints, samples, request.seed)?;
+    let before = verify_design(work, request.target, scope, samples, request.seed)?;
+    let after = verify_design(&near, request.target, scope, samples, request.seed)?;
     if after.max_variation.is_nan() || after.max_variation >= before.max_variation {
         return Ok(None);
     }
@@ -1042,11 +1129,37 @@ fn nearest_alternative(
         String::new()
     };
     let after_variation = after.max_variation;
+    // which elements still vary there (exact coefficients of the nearest design itself)
+    let exact = analysis::exact_bounds(&near)?;
+    let scale = scope.scale(&exact.gim_mean);
+    let mut varying: Vec<((usize, usize), f64)> = scope
+        .pairs
+        .iter()
+        .filter(|(r, c)| r >= c)
+        .map(|&(r, c)| ((r, c), exact.gim_variation[(r, c)] / scale))
+        .filter(|&(_, v)| v > MAX_VARIATION)
+        .collect();
+    varying.sort_by(|a, b| b.1.total_cmp(&a.1));
+    let listed: Vec<String> =
+        varying.iter().take(6).map(|&((r, c), v)| format!("i{}{} ({v:.1e})", r + 1, c + 1)).collect();
+    let still = if listed.is_empty() {
+        String::new()
+    } else {
+        format!(
+            "; still varying there: {}{}",
+            listed.join(", "),
+            if varying.len() > listed.len() {
+                format!(" and {} more", varying.len() - listed.len())
+            } else {
+                String::new()
+            }
+        )
+    };
     Ok(Some(Alternative {
         summary: format!(
             "the nearest physically realizable design (targets not met) leaves a GIM variation of \
              {after_variation:.3e} (relative) against {:.3e} for the original{off_diagonal}, over {samples} random \
-             configurations",
+             configurations{still}",
             before.max_variation
         ),
         options: None,
@@ -1056,6 +1169,7 @@ fn nearest_alternative(
         factors: None,
         max_off_diagonal: decoupled.then_some(after.max_off_diagonal),
         max_variation: Some(after_variation),
+        varying_elements: varying,
         verified: true,
     }))
 }
@@ -1081,6 +1195,7 @@ fn decoupled_alternatives(
             factors: None,
             max_off_diagonal: None,
             max_variation: None,
+            varying_elements: vec![],
             verified: false,
         }]);
     };
@@ -1137,6 +1252,7 @@ fn decoupled_alternatives(
         factors: Some(factors),
         max_off_diagonal: Some(max_off_diagonal),
         max_variation: report.verification.as_ref().map(|v| v.max_variation),
+        varying_elements: vec![],
         verified: max_off_diagonal <= MAX_VARIATION,
     }])
 }
@@ -1191,22 +1307,22 @@ fn renamed(robot: Robot, target: SimplifyTarget) -> Result<Robot> {
 /// ```
 pub fn verify(robot: &Robot, target: SimplifyTarget, samples: usize, seed: u64) -> Result<Verification> {
     let joints: Vec<usize> = (0..robot.dof()).collect();
-    verify_design(robot, target, &joints, samples, seed)
+    verify_design(robot, target, &Scope::new(robot, &joints, None, false)?, samples, seed)
 }
 
-/// [`verify`] for the targeted `joints` (0-based, sorted).
+/// [`verify`] for what a partial target covers.
 fn verify_design(
     robot: &Robot,
     target: SimplifyTarget,
-    joints: &[usize],
+    scope: &Scope,
     samples: usize,
     seed: u64,
 ) -> Result<Verification> {
     let n = robot.dof();
     let exact = analysis::exact_bounds(robot)?;
     let mean = &exact.gim_mean;
-    let pairs: Vec<(usize, usize)> = joints.iter().flat_map(|&i| joints.iter().map(move |&j| (i, j))).collect();
-    let scale = pairs.iter().map(|&(i, j)| mean[(i, j)].abs()).fold(0.0, f64::max);
+    let (joints, pairs) = (&scope.joints, &scope.pairs);
+    let scale = scope.scale(mean);
     let gim_target = target.gim != GimTarget::Any;
     let weight_scale = robot.gravity().norm() * robot.total_mass() * arm_length_scale(robot);
     let relative_gravity = |g: f64| if weight_scale > 0.0 { g / weight_scale } else { g };
@@ -1217,10 +1333,10 @@ fn verify_design(
         let q = random_q(robot, &mut rng);
         if gim_target {
             let m = dynamics::gim(robot, &mut ws, &q)?.to_dmatrix();
-            for &(i, j) in &pairs {
+            for &(i, j) in pairs {
                 max_variation = max_variation.max((m[(i, j)] - mean[(i, j)]).abs() / scale);
             }
-            if s % 5 == 0 {
+            if s % 5 == 0 && !scope.elements {
                 let mut qd = vec![0.0f64; n];
                 for &j in joints {
                     qd[j] = rng.gen_range(-1.0..1.0);
@@ -1228,7 +1344,7 @@ fn verify_design(
                 let qd_max = qd.iter().fold(0.0f64, |a, x| a.max(x.abs()));
                 let c = dynamics::coriolis(robot, &mut ws, &q, &qd)?.to_dmatrix();
                 if qd_max > 0.0 {
-                    for &(i, j) in &pairs {
+                    for &(i, j) in pairs {
                         max_coriolis = max_coriolis.max(c[(i, j)].abs() / (scale * qd_max));
                     }
                 }

@@ -226,16 +226,26 @@ mod tests {
         assert!(s.singular_values.windows(2).all(|w| w[0] >= w[1]) && s.singular_values.iter().all(|&x| x >= 0.0));
     }
 
+    /// Seeded random matrices up to 29×29, 70 % zeros, half of them with rows 1 and 2 equal.
+    fn sparse_matrices(count: usize) -> Vec<DMatrix<f64>> {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+        (0..count)
+            .map(|_| {
+                let (r, c) = (rng.gen_range(1..30), rng.gen_range(1..30));
+                let mut x =
+                    DMatrix::from_fn(r, c, |_, _| if rng.gen_bool(0.7) { 0.0 } else { rng.gen_range(-1.0..1.0) });
+                if rng.gen_bool(0.5) && r > 2 {
+                    let row = x.row(0).clone_owned();
+                    x.set_row(1, &row);
+                }
+                x
+            })
+            .collect()
+    }
+
     #[test]
     fn random_sparse_matrices_with_repeated_rows() {
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
-        for _ in 0..2000 {
-            let (r, c) = (rng.gen_range(1..30), rng.gen_range(1..30));
-            let mut x = DMatrix::from_fn(r, c, |_, _| if rng.gen_bool(0.7) { 0.0 } else { rng.gen_range(-1.0..1.0) });
-            if rng.gen_bool(0.5) && r > 2 {
-                let row = x.row(0).clone_owned();
-                x.set_row(1, &row);
-            }
+        for x in sparse_matrices(2000) {
             check(&x);
         }
     }
@@ -244,21 +254,9 @@ mod tests {
     fn a_matrix_nalgebra_gets_wrong() {
         // found by the seeded search of the module documentation: nalgebra 0.33's svd of
         // this 3x15 matrix does not reproduce it
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
-        let mut found = None;
-        for _ in 0..2000 {
-            let (r, c) = (rng.gen_range(1..30), rng.gen_range(1..30));
-            let mut x = DMatrix::from_fn(r, c, |_, _| if rng.gen_bool(0.7) { 0.0 } else { rng.gen_range(-1.0..1.0) });
-            if rng.gen_bool(0.5) && r > 2 {
-                let row = x.row(0).clone_owned();
-                x.set_row(1, &row);
-            }
-            let e = (x.clone().svd(true, true).recompose().unwrap() - &x).amax();
-            if e > 1e-6 {
-                found = Some(x);
-                break;
-            }
-        }
+        let found = sparse_matrices(2000)
+            .into_iter()
+            .find(|x| (x.clone().svd(true, true).recompose().unwrap() - x).amax() > 1e-6);
         let x = found.expect("nalgebra's svd fails on one of these (if it no longer does, this module may go)");
         check(&x);
     }

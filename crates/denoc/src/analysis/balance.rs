@@ -123,22 +123,28 @@ fn unit_gravity(
 
 /// The gravity vector sampled on its exact grid and transformed to coefficients.
 fn gravity_grid(robot: &Robot, options: &AnalyzeOptions) -> Result<Grid> {
+    let mut grid = gravity_samples(robot, options)?;
+    grid.transform();
+    Ok(grid)
+}
+
+/// The gravity vector sampled on its exact grid: 3 angles per revolute joint, {−1, 1} m per
+/// prismatic joint (degree ≤ 1 in every joint), not yet transformed.
+pub(crate) fn gravity_samples(robot: &Robot, options: &AnalyzeOptions) -> Result<Grid> {
     let n = robot.dof();
     let axes: Vec<Axis> = (0..n).map(|k| Axis::for_joint(k, robot.joints()[k].kind, 1)).collect();
     check_grid_size(robot, &axes, options.max_grid_points, "gravity")?;
     let rest = rest_positions(robot);
     let mut ws = Workspace::new(robot);
     let mut failure = None;
-    let mut grid =
-        Grid::sample(axes, &rest, n, |positions, out| match dynamics::gravity_at(robot, &mut ws, positions) {
-            Ok(g) => out.copy_from_slice(g),
-            Err(e) => failure = Some(e),
-        });
-    if let Some(e) = failure {
-        return Err(e);
+    let grid = Grid::sample(axes, &rest, n, |positions, out| match dynamics::gravity_at(robot, &mut ws, positions) {
+        Ok(g) => out.copy_from_slice(g),
+        Err(e) => failure = Some(e),
+    });
+    match failure {
+        Some(e) => Err(e),
+        None => Ok(grid),
     }
-    grid.transform();
-    Ok(grid)
 }
 
 /// Bounds over the whole joint space from an arm's exact Fourier coefficients

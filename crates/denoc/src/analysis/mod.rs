@@ -614,19 +614,7 @@ fn gravity_analysis(
     options: &AnalyzeOptions,
 ) -> Result<(Vec<GravityAnalysis>, usize)> {
     let n = robot.dof();
-    let axes: Vec<Axis> = (0..n).map(|k| Axis::for_joint(k, kinds[k], 1)).collect();
-    check_grid_size(robot, &axes, options.max_grid_points, "gravity")?;
-    let rest = rest_positions(robot);
-    let mut ws = Workspace::new(robot);
-    let mut failure = None;
-    let mut grid =
-        Grid::sample(axes, &rest, n, |positions, out| match dynamics::gravity_at(robot, &mut ws, positions) {
-            Ok(g) => out.copy_from_slice(g),
-            Err(e) => failure = Some(e),
-        });
-    if let Some(e) = failure {
-        return Err(e);
-    }
+    let mut grid = balance::gravity_samples(robot, options)?;
     let starts: Vec<Starts> = (0..n).map(|o| grid_starts(&grid, o, n)).collect();
     grid.transform();
     // reach L: sum of joint offsets, the largest mass-centre offset, 1 m per prismatic joint

@@ -444,6 +444,24 @@ pub struct Alternative {
     pub verified: bool,
 }
 
+impl Alternative {
+    /// An alternative that is only a statement: no design, coordinates or verification.
+    fn note(summary: String, options: Option<String>) -> Alternative {
+        Alternative {
+            summary,
+            options,
+            meaning: vec![],
+            coordinates: vec![],
+            gim: None,
+            factors: None,
+            max_off_diagonal: None,
+            max_variation: None,
+            varying_elements: vec![],
+            verified: false,
+        }
+    }
+}
+
 /// The result of [`simplify`].
 #[derive(Clone, Debug)]
 pub struct SimplifyReport {
@@ -1080,22 +1098,14 @@ fn lumped_alternative(robot: &Robot, request: &SimplifyRequest, degenerate: &[us
             verified: true,
         }
     } else {
-        Alternative {
-            summary: format!(
+        Alternative::note(
+            format!(
                 "with {what}, the {} target is not feasible either: {}",
                 request.target,
                 report.reason.unwrap_or_default()
             ),
-            options: Some(options),
-            meaning: vec![],
-            coordinates: vec![],
-            gim: None,
-            factors: None,
-            max_off_diagonal: None,
-            max_variation: None,
-            varying_elements: vec![],
-            verified: false,
-        }
+            Some(options),
+        )
     }))
 }
 
@@ -1185,19 +1195,10 @@ fn decoupled_alternatives(
         SimplifyRequest { target: SimplifyTarget { gim: GimTarget::Constant, ..request.target }, ..request.clone() };
     let report = simplify(robot, &constant)?;
     let (Some(new), Some(gim)) = (report.target_robot.as_ref(), report.gim.as_ref()) else {
-        return Ok(vec![Alternative {
-            summary: "no constant GIM is achievable either, so no constant change of coordinates diagonalizes it"
-                .into(),
-            options: None,
-            meaning: vec![],
-            coordinates: vec![],
-            gim: None,
-            factors: None,
-            max_off_diagonal: None,
-            max_variation: None,
-            varying_elements: vec![],
-            verified: false,
-        }]);
+        return Ok(vec![Alternative::note(
+            "no constant GIM is achievable either, so no constant change of coordinates diagonalizes it".into(),
+            None,
+        )]);
     };
     // the coordinate change acts on the targeted block
     let joints = &report.joints;

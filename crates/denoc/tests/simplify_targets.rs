@@ -301,3 +301,16 @@ fn puma560_reason_names_the_elements_that_stay_varying() {
     // i66 (link 6 about its own axis) is constant on every arm: never listed
     assert!(!nearest.varying_elements.iter().any(|&(e, _)| e == (5, 5)));
 }
+
+#[test]
+fn a_seven_joint_arm_can_be_balanced() {
+    // regression: rows of rounding noise in the iiwa's balance system (its URDF writes π as
+    // 3.14159265359) once became full equations and made links 5–7 look forced degenerate
+    let robot = model::bundled("iiwa").unwrap();
+    let r = simplify(&robot, &SimplifyRequest::new(SimplifyTarget::BALANCED)).unwrap();
+    let new = feasible_balanced(&r);
+    let configs = random_configs(7, 300, 31);
+    let weight = 9.81 * new.total_mass();
+    assert!(max_gravity(&robot, &configs) > 1e-2 * weight, "the original is not balanced");
+    assert!(max_gravity(new, &configs) <= TOL * weight, "{}", max_gravity(new, &configs));
+}

@@ -712,7 +712,9 @@ fn alternative_text(robot: &Robot, model: &str, r: &SimplifyReport, a: &Alternat
     if let Some(f) = &a.factors {
         s += &factors_text(&labels(robot, joints, f.u.nrows()), f);
     }
-    if let Some(x) = a.max_off_diagonal {
+    // a coordinate change (with factors): its diagonality in the new coordinates; the nearest
+    // design's off-diagonal size is in its summary
+    if let (Some(x), Some(_)) = (a.max_off_diagonal, a.factors.as_ref()) {
         s += &format!(
             "  verified: off-diagonal / smallest diagonal of U⁻¹ M(q) U⁻ᵀ ≤ {} over random configurations\n",
             num(x)
@@ -725,8 +727,8 @@ fn alternative_text(robot: &Robot, model: &str, r: &SimplifyReport, a: &Alternat
             num(MAX_VARIATION)
         ),
         (Some(x), false) => format!("  not verified (GIM variation {} relative)\n", num(x)),
-        (None, true) => String::new(),
-        (None, false) => "  not verified\n".to_string(),
+        // a statement (nothing was designed): nothing to verify
+        (None, _) => String::new(),
     };
     s
 }

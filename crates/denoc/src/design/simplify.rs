@@ -14,8 +14,9 @@
 //!    revolute joint); "balanced" is "every coefficient of the targeted gravity torques is
 //!    zero", from [`crate::analysis::balance_system`] (3 samples per revolute joint). The
 //!    stacked homogeneous rows are compressed to an orthonormal basis of their row space
-//!    (every row scaled to unit norm, then an SVD with unit-norm columns, rank tolerance
-//!    [`RANK_TOLERANCE`]).
+//!    (each system scaled by its largest entry, then an SVD with unit-norm columns, rank
+//!    tolerance [`RANK_TOLERANCE`]; rows are not normalized one by one, which would make a row
+//!    of rounding noise a full equation).
 //! 2. **Partial targets.** `joints` restricts the GIM target to the principal block of those
 //!    joints and the balance target to their torques. `lump` locks the joints after the first
 //!    `keep` at given values ([`Robot::lumped`]): the distal links become one rigid payload on
@@ -890,22 +891,23 @@ fn target_rows(work: &Robot, target: SimplifyTarget, scope: &Scope) -> Result<DM
     if target.balanced {
         parts.push(analysis::balance_system(work, joints)?.b);
     }
+    // each system scaled by its largest entry (their units differ); rows are not normalized
+    // one by one: a row of rounding noise would become a full equation
+    for part in &mut parts {
+        let m = part.amax();
+        if m > 0.0 {
+            part.scale_mut(1.0 / m);
+        }
+    }
     let refs: Vec<&DMatrix<f64>> = parts.iter().collect();
     let mut a = if refs.is_empty() { DMatrix::zeros(0, 10 * n) } else { stack(&refs) };
     Ok(compress_rows(&mut a))
 }
 
 /// A basis (orthonormal after the column scaling) of the row space of the
-/// homogeneous rows `a`: rows scaled to unit norm, columns to unit norm, SVD, rank by
-/// [`RANK_TOLERANCE`].
+/// homogeneous rows `a`: columns scaled to unit norm, SVD, rank by [`RANK_TOLERANCE`].
 fn compress_rows(a: &mut DMatrix<f64>) -> DMatrix<f64> {
     let cols = a.ncols();
-    for i in 0..a.nrows() {
-        let norm = a.row(i).norm();
-        if norm > 0.0 {
-            a.row_mut(i).scale_mut(1.0 / norm);
-        }
-    }
     let norms: Vec<f64> = (0..cols).map(|j| a.column(j).norm()).collect();
     for (j, &nj) in norms.iter().enumerate() {
         if nj > 0.0 {

@@ -240,6 +240,12 @@ fn malformed_options_exit_2_naming_the_flag_and_write_nothing() {
         ("saha2006-fig3", &["--target", "constant", "--max-added-mass", "2:inf"], &["--max-added-mass", "inf"]),
         ("saha2006-fig3", &["--target", "constant", "--samples", "0"], &["--samples"]),
         ("planar-2r", &["--target", "constant", "--elements", "3:1"], &["--elements 3:1", "2 joints"]),
+        ("planar-2r", &["--target", "constant", "--reach-factor", "0"], &["--reach-factor", "'0'"]),
+        (
+            "planar-2r",
+            &["--target", "constant", "--free", "--counter-masses-only"],
+            &["--free", "--counter-masses-only"],
+        ),
         ("planar-2r", &["--target", "constant", "--elements", "2-1"], &["--elements", "ROW:COL"]),
         ("planar-2r", &["--target", "constant", "--elements", "2:0"], &["--elements", "joint 0"]),
         ("planar-2r", &["--target", "constant", "--elements", "2:1", "--joints", "1"], &["--elements", "--joints"]),
@@ -293,4 +299,30 @@ fn element_target_on_fig3() {
     let text =
         denoc(["simplify", "saha2006-fig3", "--target", "decoupled", "--elements", "2:1,3:1"]).expect_code(0).stdout;
     assert!(text.contains("target on the elements i21, i31") && text.contains("Coriolis not checked"), "{text}");
+}
+
+#[test]
+fn material_is_only_added_unless_free_is_given() {
+    // balancing the Panda with counter-masses within the default reach fails; moving material
+    // would do it: by default an alternative, exit 1
+    let j = denoc(["simplify", "panda", "--target", "balanced", "--json"]).expect_code(1).json();
+    let reason = j["reason"].as_str().unwrap();
+    assert!(reason.contains("--reach-factor"), "{reason}");
+    let alts = j["alternatives"].as_array().unwrap();
+    let free = alts.iter().find(|a| a["options"].as_str().is_some_and(|o| o.ends_with("--free"))).unwrap();
+    assert_eq!(free["verified"], true, "{free}");
+    assert_eq!(free["options"], "--target balanced --free");
+    // with --free it is the design; with a longer reach, counter-masses do it
+    let j = denoc(["simplify", "panda", "--target", "balanced", "--free", "--json"]).expect_code(0).json();
+    assert_eq!(j["mode"], "free");
+    assert!(j["verification"]["exact_gravity"].as_f64().unwrap() <= 1e-9);
+    let j = denoc(["simplify", "panda", "--target", "balanced", "--reach-factor", "3", "--json"]).expect_code(0).json();
+    assert_eq!(j["mode"], "gain_only");
+    // a smaller reach changes the counter-masses of Fig. 3 (still feasible)
+    let far = denoc(["simplify", "saha2006-fig3", "--target", "constant", "--json"]).expect_code(0).json();
+    let near = denoc(["simplify", "saha2006-fig3", "--target", "constant", "--reach-factor", "0.8", "--json"])
+        .expect_code(0)
+        .json();
+    let (a, b) = (far["added_mass"].as_f64().unwrap(), near["added_mass"].as_f64().unwrap());
+    assert!(b > a, "a shorter reach needs more mass: {b} vs {a}");
 }

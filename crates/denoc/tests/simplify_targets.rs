@@ -186,12 +186,18 @@ fn link_rules_hold_what_they_say() {
     let (a, b) = (&new.spatial_inertias()[0], &robot.spatial_inertias()[0]);
     assert!((a.h.clone() - b.h.clone()).norm() <= 1e-12 && (a.inertia.zz - b.inertia.zz).abs() <= 1e-12);
 
-    // link 3 may only move its mass centre and inertia, not its mass (free mode only)
+    // link 3 may only move its mass centre and inertia, not its mass: only the free mode can,
+    // so by default it is an alternative (`--free`), with allow_free the design
     let mut rule = LinkRule::new(2);
     rule.mass = false;
     let request = SimplifyRequest { links: vec![rule], ..SimplifyRequest::new(SimplifyTarget::CONSTANT) };
     let r = simplify(&robot, &request).unwrap();
+    assert!(!r.feasible);
+    let alt = r.alternatives.iter().find(|a| a.options.as_deref().is_some_and(|o| o.ends_with("--free"))).unwrap();
+    assert!(alt.verified && alt.max_variation.unwrap() <= TOL, "{alt:?}");
+    let r = simplify(&robot, &SimplifyRequest { allow_free: true, ..request }).unwrap();
     let new = feasible(&r);
+    assert_eq!(r.mode, Some(denoc::design::DesignMode::Free));
     assert!((new.links()[2].inertial.mass - robot.links()[2].inertial.mass).abs() <= 1e-12);
 
     // a mass-centre box that excludes axis 3 for link 3 makes the target infeasible
@@ -313,4 +319,19 @@ fn a_seven_joint_arm_can_be_balanced() {
     let weight = 9.81 * new.total_mass();
     assert!(max_gravity(&robot, &configs) > 1e-2 * weight, "the original is not balanced");
     assert!(max_gravity(new, &configs) <= TOL * weight, "{}", max_gravity(new, &configs));
+}
+
+#[test]
+fn scara_constant_with_counter_masses() {
+    // regression: the gain-only solve met the target at rounding level but its per-link
+    // projections traded 2e-11 steps forever; the duality certificate now ends it
+    let robot = model::bundled("scara").unwrap();
+    let r = simplify(&robot, &SimplifyRequest::new(SimplifyTarget::CONSTANT)).unwrap();
+    let new = feasible(&r);
+    assert_eq!(r.mode, Some(denoc::design::DesignMode::GainOnly));
+    let configs = random_configs(4, 300, 41);
+    assert!(variation(new, &[0, 1, 2, 3], &configs) <= TOL);
+    for (a, b) in new.links().iter().zip(robot.links()) {
+        assert!(a.inertial.mass >= b.inertial.mass - 1e-12, "material only added");
+    }
 }

@@ -1,6 +1,6 @@
 //! `denoc simplify MODEL --target LIST [--joints LIST] [--lump RANGE [--lump-at Q]]
 //! [--link K:WHAT ...] [--com-box ...] [--com-ellipsoid ...] [--max-added-mass ...]
-//! [--weight K:W ...] [--counter-masses-only] [--samples N] [--seed N] [--out FILE] [--json]`.
+//! [--weight K:W ...] [--counter-masses-only | --free] [--reach-factor F] [--samples N] [--seed N] [--out FILE] [--json]`.
 //!
 //! Joints and links are numbered from 1 on the command line and from 0 in the library.
 
@@ -76,9 +76,17 @@ pub struct SimplifyArgs {
     /// repeatable, the last for a link wins)
     #[arg(long, value_name = "K:W", value_parser = weight_arg, allow_hyphen_values = true)]
     weight: Vec<PerLink<f64>>,
-    /// Only add material (counter-masses): never fall back to moving mass centres and inertias
-    #[arg(long)]
+    /// Only add material (counter-masses), the default: said explicitly
+    #[arg(long, conflicts_with = "free")]
     counter_masses_only: bool,
+    /// When counter-masses alone cannot meet the target, accept moving mass centres and
+    /// inertias (material may be removed); without it such a design is only offered
+    #[arg(long)]
+    free: bool,
+    /// Reach of the counter-masses: their RMS distance from the link's joint origin at most
+    /// F · max(link size, arm length scale) (default 1.5)
+    #[arg(long, value_name = "F", default_value_t = 1.5, value_parser = reach_arg)]
+    reach_factor: f64,
     /// Random configurations of the verification
     #[arg(long, value_name = "N", default_value_t = 1000, value_parser = clap::value_parser!(u64).range(1..))]
     samples: u64,
@@ -183,6 +191,13 @@ pub struct LumpAt(Vec<f64>);
 
 fn lump_at_arg(text: &str) -> Result<LumpAt, String> {
     crate::vector::parse(text).map(LumpAt)
+}
+
+fn reach_arg(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(f) if f > 0.0 && f.is_finite() => Ok(f),
+        _ => Err(format!("'{text}' is not a reach factor: give a positive number, e.g. 1.0")),
+    }
 }
 
 fn target_arg(text: &str) -> Result<SimplifyTarget, String> {
@@ -437,7 +452,8 @@ fn request(robot: &Robot, args: &SimplifyArgs) -> anyhow::Result<SimplifyRequest
     req.links = rules.into_values().collect();
     req.samples = usize::try_from(args.samples)?;
     req.seed = args.seed;
-    req.allow_free = !args.counter_masses_only;
+    req.allow_free = args.free;
+    req.reach_factor = args.reach_factor;
     Ok(req)
 }
 

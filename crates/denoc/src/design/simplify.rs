@@ -32,10 +32,12 @@
 //!    [`super::realize`]), within an RMS reach `R_k = reach_factor · max(ℓ_k, L)` of its joint
 //!    origin, ℓ_k the link's natural size ([`super::LinkScale::natural`]) and L the arm's length
 //!    scale (sum of the distances between consecutive joint origins plus twice the last link's
-//!    mass-centre distance); `reach_factor` defaults to 1.5. If that fails, the fallback lets
-//!    the free quantities move (the nearest realizable change, [`super::solve`]), links marked
-//!    counter-masses-only still gaining only. Every link is kept non-degenerate with the
-//!    solver's default margin. [`SimplifyReport::mode`] says which succeeded.
+//!    mass-centre distance); `reach_factor` defaults to 1.5. If that fails, the free mode lets
+//!    the free quantities move (the nearest realizable change, [`super::solve`]; material may be
+//!    removed), links marked counter-masses-only still gaining only: accepted as the design
+//!    with [`SimplifyRequest::allow_free`], otherwise offered as an alternative (`--free`).
+//!    Every link is kept non-degenerate with the solver's default margin.
+//!    [`SimplifyReport::mode`] says which succeeded.
 //! 4. **Verification** of a design, on the arm the target is posed on (the lumped arm for
 //!    `lump`): its GIM at `samples` (default 1000) seeded random configurations, the largest
 //!    deviation of a targeted element from its mean relative to the mean's largest entry
@@ -262,7 +264,9 @@ pub struct SimplifyRequest {
     /// Reach of the counter-masses in the gain-only mode, as a multiple of
     /// `max(link size, arm length scale)` (module documentation).
     pub reach_factor: f64,
-    /// Try the free mode (move mass centres and inertias) when gain-only fails.
+    /// Accept the free mode (mass centres and inertias moved, material possibly removed) when
+    /// counter-masses alone fail. Off by default (links only gain material); the free design is
+    /// then offered as an alternative.
     pub allow_free: bool,
     /// Solver controls.
     pub solver: SolverOptions,
@@ -270,7 +274,7 @@ pub struct SimplifyRequest {
 
 impl SimplifyRequest {
     /// The defaults for a target: whole arm, no rules, 1000 samples, seed 1, reach factor 1.5,
-    /// free fallback on.
+    /// counter-masses only (no free fallback).
     ///
     /// ```
     /// use denoc::design::{SimplifyRequest, SimplifyTarget};
@@ -287,7 +291,7 @@ impl SimplifyRequest {
             samples: 1000,
             seed: 1,
             reach_factor: 1.5,
-            allow_free: true,
+            allow_free: false,
             solver: SolverOptions::default(),
         }
     }
@@ -563,11 +567,13 @@ pub fn simplify(robot: &Robot, request: &SimplifyRequest) -> Result<SimplifyRepo
     let mut solver_log = Vec::new();
     let mut forced_degenerate = Vec::new();
     let mut blocking = Vec::new();
+    // the constraints that hold the blocking links (last run that counts)
+    let mut holding: Vec<super::Constraint> = Vec::new();
     let mut nearest = None;
     let mut found = None;
-    let modes: &[DesignMode] =
-        if request.allow_free { &[DesignMode::GainOnly, DesignMode::Free] } else { &[DesignMode::GainOnly] };
-    for &mode in modes {
+    // without allow_free the free mode is still tried, as an alternative to offer
+    let mut free_alternative = None;
+    for mode in [DesignMode::GainOnly, DesignMode::Free] {
         let mut problem = DesignProblem::new(a.clone(), b.clone(), pi0.clone())?;
         for (k, link) in problem.links.iter_mut().enumerate() {
             link.name = work.links()[k].name.clone();
@@ -580,8 +586,12 @@ pub fn simplify(robot: &Robot, request: &SimplifyRequest) -> Result<SimplifyRepo
         }
         let sol = solve(&problem, &request.solver)?;
         solver_log.push(format!("{mode}: {}", sol.explain()));
-        forced_degenerate = sol.forced_degenerate();
-        blocking = sol.blocking();
+        if sol.status != Status::Converged || request.allow_free || mode == DesignMode::GainOnly {
+            // the diagnostics of the runs that count for the target
+            forced_degenerate = sol.forced_degenerate();
+            blocking = sol.blocking();
+            holding = blocking.iter().flat_map(|&k| sol.links[k].active.iter().cloned()).collect();
+        }
         if sol.status != Status::Converged {
             nearest = Some(sol.pi_realizable.clone());
             continue;
@@ -602,7 +612,11 @@ pub fn simplify(robot: &Robot, request: &SimplifyRequest) -> Result<SimplifyRepo
         };
         let verification = verify_design(&new_work, request.target, &scope, request.samples, request.seed)?;
         if verification.passed {
-            found = Some((mode, new_work, verification, pi));
+            if mode == DesignMode::Free && !request.allow_free {
+                free_alternative = Some((new_work, verification, pi));
+            } else {
+                found = Some((mode, new_work, verification, pi));
+            }
             break;
         }
         solver_log.push(format!(
@@ -662,8 +676,30 @@ pub fn simplify(robot: &Robot, request: &SimplifyRequest) -> Result<SimplifyRepo
         }
         None => {
             let unbalanceable = unbalanceable_prismatic(&work, &joints, request)?;
-            report.reason =
-                Some(reason_text(&work, request.target, &parallel_axes, &forced_degenerate, &blocking, &unbalanceable));
+            let mut reason =
+                reason_text(&work, request.target, &parallel_axes, &forced_degenerate, &blocking, &unbalanceable);
+            let held = |c: super::Constraint| holding.contains(&c);
+            if forced_degenerate.is_empty() && !blocking.is_empty() {
+                let mut hints = Vec::new();
+                if held(super::Constraint::AddedReach) {
+                    hints.push(format!(
+                        "the counter-masses' reach (reach factor {}) holds them: a larger --reach-factor may do",
+                        request.reach_factor
+                    ));
+                }
+                if held(super::Constraint::MaxAddedMass) {
+                    hints.push("the largest added mass holds them".to_string());
+                }
+                if !hints.is_empty() {
+                    reason += &format!(" ({})", hints.join("; "));
+                }
+            }
+            report.reason = Some(reason);
+            if let Some((new_work, verification, pi)) = free_alternative {
+                let mut alt = free_mode_alternative(&work, &new_work, &verification, &pi0, &pi)?;
+                alt.options = Some(options_of(&SimplifyRequest { allow_free: true, ..request.clone() }, robot.dof()));
+                report.alternatives.push(alt);
+            }
             if request.target.gim == GimTarget::Decoupled && !scope.elements {
                 report.alternatives.extend(decoupled_alternatives(robot, request, &parallel_axes)?);
             }
@@ -1071,16 +1107,13 @@ fn lumped_alternative(robot: &Robot, request: &SimplifyRequest, degenerate: &[us
     let links = request.links.iter().filter(|r| r.link < first).cloned().collect();
     let sub = SimplifyRequest { lump: Some(lump), joints: joints.clone(), links, ..request.clone() };
     let report = simplify(robot, &sub)?;
-    let (range, what) = if first + 1 == n {
-        (format!("{n}"), format!("link {n} lumped as a rigid payload on link {first} (joint {n} locked at 0)"))
+    let what = if first + 1 == n {
+        format!("link {n} lumped as a rigid payload on link {first} (joint {n} locked at 0)")
     } else {
         let r = format!("{}-{n}", first + 1);
-        (r.clone(), format!("links {r} lumped as one rigid payload on link {first} (joints {r} locked at 0)"))
+        format!("links {r} lumped as one rigid payload on link {first} (joints {r} locked at 0)")
     };
-    let mut options = format!("--target {} --lump {range}", request.target);
-    if let Some(j) = &joints {
-        options += &format!(" --joints {}", j.iter().map(|k| (k + 1).to_string()).collect::<Vec<_>>().join(","));
-    }
+    let options = options_of(&sub, n);
     Ok(Some(if report.feasible {
         Alternative {
             summary: format!(
@@ -1109,6 +1142,62 @@ fn lumped_alternative(robot: &Robot, request: &SimplifyRequest, degenerate: &[us
             Some(options),
         )
     }))
+}
+
+/// The `denoc simplify` options of a request's target, partial target and mode (not its link
+/// rules, bounds or sampling), for people: `--target constant --lump 4-6 --free`.
+fn options_of(request: &SimplifyRequest, dof: usize) -> String {
+    let list = |ks: &mut dyn Iterator<Item = String>| ks.collect::<Vec<_>>().join(",");
+    let mut o = format!("--target {}", request.target);
+    if let Some(j) = &request.joints {
+        o += &format!(" --joints {}", list(&mut j.iter().map(|k| (k + 1).to_string())));
+    }
+    if let Some(e) = &request.elements {
+        o += &format!(" --elements {}", list(&mut e.iter().map(|(r, c)| format!("{}:{}", r + 1, c + 1))));
+    }
+    if let Some(l) = &request.lump {
+        if l.keep + 1 == dof {
+            o += &format!(" --lump {dof}");
+        } else {
+            o += &format!(" --lump {}-{dof}", l.keep + 1);
+        }
+        if l.at.iter().any(|&x| x != 0.0) {
+            o += &format!(" --lump-at {}", list(&mut l.at.iter().map(|x| x.to_string())));
+        }
+    }
+    if request.allow_free {
+        o += " --free";
+    }
+    o
+}
+
+/// The design of the free mode when only counter-masses were allowed: what moving material
+/// would achieve.
+fn free_mode_alternative(
+    work: &Robot,
+    new_work: &Robot,
+    verification: &Verification,
+    pi0: &DVector<f64>,
+    pi: &DVector<f64>,
+) -> Result<Alternative> {
+    let moved: Vec<String> = (0..work.dof())
+        .filter(|&k| (0..10).any(|p| pi[10 * k + p] != pi0[10 * k + p]))
+        .map(|k| format!("{}", k + 1))
+        .collect();
+    let added = new_work.total_mass() - work.total_mass();
+    let gim = chop(analysis::exact_bounds(new_work)?.gim_mean);
+    Ok(Alternative {
+        summary: format!(
+            "letting mass centres and inertias move (links {}; {} kg of material {} in all) meets the target, verified",
+            moved.join(", "),
+            format_args!("{:.4}", added.abs()),
+            if added >= 0.0 { "added" } else { "removed" }
+        ),
+        gim: Some(gim),
+        max_variation: Some(verification.max_variation),
+        verified: verification.passed,
+        ..Alternative::note(String::new(), None)
+    })
 }
 
 /// The nearest realizable design of the last solver run (targets not met): how much of the
@@ -1193,8 +1282,12 @@ fn decoupled_alternatives(
     request: &SimplifyRequest,
     parallel: &[(usize, usize)],
 ) -> Result<Vec<Alternative>> {
-    let constant =
-        SimplifyRequest { target: SimplifyTarget { gim: GimTarget::Constant, ..request.target }, ..request.clone() };
+    // the constant design may move material: the alternative says so and how to ask for it
+    let constant = SimplifyRequest {
+        target: SimplifyTarget { gim: GimTarget::Constant, ..request.target },
+        allow_free: true,
+        ..request.clone()
+    };
     let report = simplify(robot, &constant)?;
     let (Some(new), Some(gim)) = (report.target_robot.as_ref(), report.gim.as_ref()) else {
         return Ok(vec![Alternative::note(
@@ -1248,7 +1341,7 @@ fn decoupled_alternatives(
              diagonal",
             report.mode.map(|m| m.to_string()).unwrap_or_default()
         ),
-        options: None,
+        options: (report.mode == Some(DesignMode::Free) && !request.allow_free).then(|| "--free".to_string()),
         meaning,
         coordinates,
         gim: Some(block),

@@ -50,11 +50,15 @@
 //!
 //! Stopping: after a cycle, the *gap* (how far the affine projection moved the point, i.e.
 //! the distance from the per-link side to the affine set) and the movement of the per-link
-//! projections are both below `tolerance · max(‖x₀‖, 1)`: converged. The run is declared
-//! infeasible-looking when
+//! projections are both below `tolerance · max(‖x₀‖, 1)`: converged. Also converged, checked
+//! every `stall_window` cycles: the gap and every link's constraint violation are within the
+//! tolerance and the distance from x₀ exceeds the weak-duality lower bound √(2D) (below) by
+//! at most the tolerance — a certificate that the point is feasible and nearest, which ends
+//! runs whose per-link projections keep trading rounding-level steps (a limit cycle between
+//! one link's sets). The run is declared infeasible-looking when
 //!
-//! * over `stall_window` cycles the gap shrinks by less than the factor `stall_ratio` while
-//!   Dykstra's dual objective (which it ascends monotonically; bounded by the optimum when the
+//! * over `stall_window` cycles the gap, above the tolerance, shrinks by less than the factor
+//!   `stall_ratio` while Dykstra's dual objective (which it ascends monotonically; bounded by the optimum when the
 //!   sets meet) keeps growing by about gap² per cycle: the two sides have stopped approaching
 //!   (a positive distance between the sets) — unless some set's Dykstra increment shrinks at
 //!   a rate that spends it within the cycle cap: a constraint active early in the run is then
@@ -1054,13 +1058,28 @@ impl Setup {
                 // cycle cap: the iterate is then unwinding a constraint active earlier (it
                 // stands still, the gap constant, until the increment is spent, then moves on).
                 let dual = self.dual_value(&y, &incr);
+                // Certified: the sets meet at y (gap and every link's violation within the
+                // tolerance) and y is as near x₀ as weak duality allows, to the tolerance —
+                // converged even if the per-link projections still trade rounding-level steps
+                // (a limit cycle of one link's sets, seen on the SCARA's gain-only problem)
+                if gap <= self.tol {
+                    let worst = (0..problem.n_links()).map(|k| self.violation(k, &y)).fold(0.0, f64::max);
+                    let lower_bound = (2.0 * dual.max(0.0)).sqrt();
+                    if worst <= self.tol && (&y - &self.x0).norm() - lower_bound <= self.tol {
+                        status = Status::Converged;
+                        break;
+                    }
+                }
                 let dual_growth = dual - dual_at_check;
                 let remaining = options.max_cycles.saturating_sub(cycles) as f64;
                 let unwinding = incr.iter().zip(&incr_at_check).any(|(p, &before)| {
                     let (now, window) = (p.norm(), options.stall_window as f64);
                     now < before - self.tol && now * window / (before - now) <= remaining
                 });
+                // (sets at a gap below the tolerance meet: the iterate is moving along their
+                // intersection towards the nearest point, however little the gap shrinks)
                 if cycles >= 2 * options.stall_window
+                    && gap > self.tol
                     && gap > options.stall_ratio * gap_at_check
                     && dual_growth >= 0.25 * options.stall_window as f64 * gap * gap
                     && !unwinding

@@ -30,6 +30,14 @@ pub struct Svd {
 
 impl Svd {
     /// `U diag(σ) Vᵀ`.
+    ///
+    /// ```
+    /// use denoc::analysis::{invariance_system, Target};
+    /// let robot = denoc::model::bundled("saha2006-fig3").unwrap();
+    /// let a = invariance_system(&robot, &Target::Constant).unwrap().a;
+    /// let svd = denoc::linalg::svd(&a);
+    /// assert!((svd.recompose() - &a).amax() <= 1e-13 * a.amax());
+    /// ```
     pub fn recompose(&self) -> DMatrix<f64> {
         let mut us = self.u.clone();
         for (j, s) in self.singular_values.iter().enumerate() {
@@ -51,6 +59,13 @@ const MAX_SWEEPS: usize = 80;
 /// let svd = denoc::linalg::svd(&a);
 /// assert!((svd.singular_values[0] - 3.0).abs() < 1e-15 && (svd.singular_values[1] - 2.0).abs() < 1e-15);
 /// assert!((svd.recompose() - a).amax() < 1e-15);
+///
+/// // the rank of planar 2R's constant-GIM system: 2 (h2x = h2y = 0)
+/// use denoc::analysis::{invariance_system, Target};
+/// let robot = denoc::model::bundled("planar-2r").unwrap();
+/// let sys = invariance_system(&robot, &Target::Constant).unwrap().a;
+/// let s = denoc::linalg::svd(&sys).singular_values;
+/// assert_eq!(s.iter().filter(|&&x| x > 1e-10 * s[0]).count(), 2);
 /// ```
 pub fn svd(a: &DMatrix<f64>) -> Svd {
     let (m, n) = a.shape();

@@ -212,8 +212,14 @@ impl LinkRule {
     /// Everything may change, no bounds, weight 1.
     ///
     /// ```
+    /// use denoc::design::{simplify, LinkRule, SimplifyRequest, SimplifyTarget};
     /// let rule = denoc::design::LinkRule::new(2);
     /// assert!(rule.mass && rule.com && rule.inertia && !rule.counter_masses_only);
+    /// // Fig. 3 with link 3's mass centre held in a box that excludes axis 3: infeasible
+    /// let robot = denoc::model::bundled("saha2006-fig3").unwrap();
+    /// let boxed = LinkRule { com_box: Some([[0.05, 0.5], [-0.5, 0.5], [-0.5, 0.5]]), ..rule };
+    /// let request = SimplifyRequest { links: vec![boxed], ..SimplifyRequest::new(SimplifyTarget::CONSTANT) };
+    /// assert!(!simplify(&robot, &request).unwrap().feasible);
     /// ```
     pub fn new(link: usize) -> LinkRule {
         LinkRule {
@@ -231,8 +237,13 @@ impl LinkRule {
     /// Nothing may change.
     ///
     /// ```
-    /// let rule = denoc::design::LinkRule::fixed(0);
+    /// use denoc::design::{simplify, LinkRule, SimplifyRequest, SimplifyTarget};
+    /// let rule = LinkRule::fixed(0);
     /// assert!(!rule.mass && !rule.com && !rule.inertia);
+    /// let robot = denoc::model::bundled("saha2006-fig3").unwrap();
+    /// let request = SimplifyRequest { links: vec![rule], ..SimplifyRequest::new(SimplifyTarget::CONSTANT) };
+    /// let new = simplify(&robot, &request).unwrap().robot.unwrap();
+    /// assert_eq!(new.links()[0].inertial, robot.links()[0].inertial); // link 1 bit for bit
     /// ```
     pub fn fixed(link: usize) -> LinkRule {
         LinkRule { mass: false, com: false, inertia: false, ..LinkRule::new(link) }

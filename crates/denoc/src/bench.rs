@@ -21,7 +21,7 @@
 //! The kernels, by key: `gim` ([`dynamics::gim`]), `inverse` ([`dynamics::inverse_dynamics`]),
 //! `forward` ([`dynamics::forward_dynamics`], O(n)), `forward_cholesky`
 //! ([`dynamics::forward_dynamics_cholesky`], GIM + Cholesky), `gravity` ([`dynamics::gravity`])
-//! and `coriolis` ([`dynamics::coriolis`]).
+//! and `coriolis` ([`dynamics::coriolis()`]).
 
 use crate::dynamics::{self, Workspace};
 use crate::{Error, Result, Robot};

@@ -26,7 +26,7 @@
 //! `Ṫ_l` has blocks `[[0, 0], [−ȧ_ji×, 0]]` with `ȧ_ji = v_i − v_j`; `Ṫ_d` has `ė_i = ω_i × e_i`.
 //!
 //! `C_denoc` gives the same Coriolis and centrifugal forces `C_denoc θ̇` as the Christoffel
-//! matrix of [`crate::dynamics::coriolis`], but it is a different matrix: only the Christoffel
+//! matrix of [`crate::dynamics::coriolis()`], but it is a different matrix: only the Christoffel
 //! form is unique and satisfies `İ = C + Cᵀ`. Both are exposed; the CLI reports the
 //! Christoffel form.
 

@@ -8,8 +8,8 @@
 //! test below keeps one. One-sided Jacobi (Hestenes 1958; Demmel & Veselić 1992) is short,
 //! converges for every input and computes small singular values to high relative accuracy.
 //!
-//! Method: a matrix with more rows than columns is first reduced by Householder reflections
-//! to its square triangular factor R (same V and Σ); R's columns are then orthogonalized
+//! Method: a matrix with more rows than columns is first reduced by nalgebra's Householder
+//! QR to its square triangular factor R (same V and Σ); R's columns are then orthogonalized
 //! pairwise by plane rotations until every pair is orthogonal to machine precision,
 //! `R V = U_R Σ` (U_R completed to orthonormal columns where σ is at rounding level), and
 //! `U = Q U_R`. A matrix with fewer rows than columns is decomposed through its transpose.
@@ -78,8 +78,9 @@ pub fn svd(a: &DMatrix<f64>) -> Svd {
     }
     // m ≥ n: A = Q R, R = U_r Σ Vᵀ, U = Q U_r
     let (q, r) = if m > n {
-        let (q, r) = householder_qr(a);
-        (Some(q), r)
+        // nalgebra's Householder QR (checked here on rank-deficient sparse inputs too)
+        let qr = a.clone().qr();
+        (Some(qr.q()), qr.r())
     } else {
         (None, a.clone())
     };
@@ -89,49 +90,6 @@ pub fn svd(a: &DMatrix<f64>) -> Svd {
         None => u_r,
     };
     Svd { u, singular_values: sigma, v_t: v.transpose() }
-}
-
-/// Thin `a = Q R` (m > n; Q m×n with orthonormal columns, R n×n upper triangular) by
-/// Householder reflections. Own code: nalgebra 0.33's `qr` returned a Q without orthonormal
-/// columns on rank-deficient inputs of this module's tests.
-fn householder_qr(a: &DMatrix<f64>) -> (DMatrix<f64>, DMatrix<f64>) {
-    let (m, n) = a.shape();
-    let mut w = a.clone();
-    let mut reflectors: Vec<(usize, nalgebra::DVector<f64>)> = Vec::with_capacity(n);
-    for k in 0..n {
-        let norm = w.view((k, k), (m - k, 1)).norm();
-        if norm == 0.0 {
-            continue;
-        }
-        let alpha = if w[(k, k)] > 0.0 { -norm } else { norm };
-        let mut v = nalgebra::DVector::from_iterator(m - k, w.view((k, k), (m - k, 1)).iter().copied());
-        v[0] -= alpha;
-        let vn = v.norm();
-        if vn == 0.0 {
-            continue;
-        }
-        v /= vn;
-        reflect(&mut w, k, &v);
-        reflectors.push((k, v));
-    }
-    let r = DMatrix::from_fn(n, n, |i, j| if i <= j { w[(i, j)] } else { 0.0 });
-    let mut q = DMatrix::from_fn(m, n, |i, j| if i == j { 1.0 } else { 0.0 });
-    for (k, v) in reflectors.iter().rev() {
-        reflect(&mut q, *k, v);
-    }
-    (q, r)
-}
-
-/// Rows k.. of every column of `w` ← (1 − 2 v vᵀ) applied to them.
-fn reflect(w: &mut DMatrix<f64>, k: usize, v: &nalgebra::DVector<f64>) {
-    for j in 0..w.ncols() {
-        let d = 2.0 * (0..v.len()).map(|i| v[i] * w[(k + i, j)]).sum::<f64>();
-        if d != 0.0 {
-            for i in 0..v.len() {
-                w[(k + i, j)] -= d * v[i];
-            }
-        }
-    }
 }
 
 /// One-sided Jacobi on a square matrix: `(U, σ, V)` with `w V = U diag(σ)`, sorted.

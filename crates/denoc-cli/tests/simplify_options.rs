@@ -101,15 +101,10 @@ fn planar_2r_constant_and_balanced_is_consistent() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("balanced.toml");
     let run = denoc(["simplify", "planar-2r", "--target", "constant,balanced", "--json", "--out", arg(&out)]);
-    assert!(run.code == 0 || run.code == 1, "exit {}: {}", run.code, run.stderr);
+    assert_eq!(run.code, 0, "{}", run.stderr);
     let j = run.json();
     assert_eq!(j["target"], "constant+balanced");
-    assert_eq!(j["feasible"], run.code == 0);
-    if run.code == 1 {
-        assert!(j["reason"].as_str().is_some_and(|r| !r.is_empty()), "{j}");
-        assert!(!out.exists());
-        return;
-    }
+    assert_eq!(j["feasible"], true);
     let v = &j["verification"];
     for k in ["max_variation", "exact_variation", "max_gravity", "exact_gravity"] {
         assert!(f(&v[k]) <= BOUND, "{k}: {v}");

@@ -2,6 +2,9 @@
 //! parallel axes and the invariance system `A π = 0`, checked against closed forms, the
 //! kernels and each other.
 
+mod common;
+
+use common::{general_link2, spatial_2r};
 use denoc::analysis::{
     analyze, invariance_system, standard_parameters, Analysis, AnalyzeOptions, ElementClass, Target, Term, Wave,
 };
@@ -262,33 +265,6 @@ fn amplitudes_are_bracketed_by_samples_and_the_bound() {
             );
             assert!(v.amplitude.unwrap() <= v.amplitude_bound.unwrap() + slack, "{name} i{}{}", e.row, e.col);
         }
-    }
-}
-
-/// A spatial 2R arm, α1 = 90°, with a general (non-symmetric) link 2.
-fn spatial_2r(link2: Inertial) -> Robot {
-    let rows = vec![
-        DhRow { a: 0.3, alpha: std::f64::consts::FRAC_PI_2, d: 0.2, theta: 0.0, kind: JointKind::Revolute },
-        DhRow { a: 0.5, alpha: 0.0, d: 0.0, theta: 0.0, kind: JointKind::Revolute },
-    ];
-    let table = DhTable { convention: DhConvention::Standard, rows };
-    let link1 = Inertial {
-        mass: 3.0,
-        com: Vec3::new(-0.1, 0.05, 0.02),
-        inertia: Sym3::new(0.02, 0.03, 0.025, 0.001, 0.002, -0.001),
-    };
-    let links = vec![
-        DhLink { joint: "j1".into(), link: "l1".into(), inertial: link1, limits: None },
-        DhLink { joint: "j2".into(), link: "l2".into(), inertial: link2, limits: None },
-    ];
-    Robot::new(table.to_spec("spatial-2r", "test", &links, Vec3::new(0.0, 0.0, -9.81))).unwrap()
-}
-
-fn general_link2() -> Inertial {
-    Inertial {
-        mass: 2.0,
-        com: Vec3::new(-0.2, 0.03, -0.04),
-        inertia: Sym3::new(0.01, 0.04, 0.045, 0.002, -0.001, 0.003),
     }
 }
 

@@ -2,10 +2,13 @@
 //! and combined targets, partial targets (chosen joints, a lumped wrist), per-link rules.
 //! Every design is re-verified here by the f64 kernels, independently of the report.
 
+mod common;
+
+use common::{general_link2, spatial_2r};
 use denoc::design::{simplify, GimTarget, LinkRule, Lump, SimplifyReport, SimplifyRequest, SimplifyTarget};
 use denoc::dynamics::{self, Workspace};
-use denoc::model::{self, DhConvention, DhRow, DhTable, Inertial};
-use denoc::spatial::{JointKind, Sym3, Vec3};
+use denoc::model;
+use denoc::spatial::JointKind;
 use denoc::Robot;
 use nalgebra::DMatrix;
 use rand::{Rng, SeedableRng};
@@ -38,30 +41,6 @@ fn max_gravity(robot: &Robot, configs: &[Vec<f64>]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// A spatial 2R arm, α1 = 90°, with general links.
-fn spatial_2r() -> Robot {
-    let rows = vec![
-        DhRow { a: 0.3, alpha: std::f64::consts::FRAC_PI_2, d: 0.2, theta: 0.0, kind: JointKind::Revolute },
-        DhRow { a: 0.5, alpha: 0.0, d: 0.0, theta: 0.0, kind: JointKind::Revolute },
-    ];
-    let table = DhTable { convention: DhConvention::Standard, rows };
-    let link1 = Inertial {
-        mass: 3.0,
-        com: Vec3::new(-0.1, 0.05, 0.02),
-        inertia: Sym3::new(0.02, 0.03, 0.025, 0.001, 0.002, -0.001),
-    };
-    let link2 = Inertial {
-        mass: 2.0,
-        com: Vec3::new(-0.2, 0.03, -0.04),
-        inertia: Sym3::new(0.01, 0.04, 0.045, 0.002, -0.001, 0.003),
-    };
-    let links = vec![
-        model::dh::DhLink { joint: "j1".into(), link: "l1".into(), inertial: link1, limits: None },
-        model::dh::DhLink { joint: "j2".into(), link: "l2".into(), inertial: link2, limits: None },
-    ];
-    Robot::new(table.to_spec("spatial-2r", "test", &links, Vec3::new(0.0, 0.0, -9.81))).unwrap()
-}
-
 fn feasible(r: &SimplifyReport) -> &Robot {
     assert!(r.feasible, "{} infeasible: {:?}\n{:?}", r.target, r.reason, r.solver_log);
     let v = r.verification.as_ref().unwrap();
@@ -71,7 +50,7 @@ fn feasible(r: &SimplifyReport) -> &Robot {
 
 #[test]
 fn spatial_2r_decoupled_is_feasible() {
-    let robot = spatial_2r();
+    let robot = spatial_2r(general_link2());
     let r = simplify(&robot, &SimplifyRequest::new(SimplifyTarget::DECOUPLED)).unwrap();
     let new = feasible(&r);
     assert!(r.parallel_axes.is_empty());
@@ -208,18 +187,17 @@ fn link_rules_hold_what_they_say() {
     assert!(!r.feasible, "{:?}", r.changes);
     assert!(r.reason.unwrap().contains("link 3"));
 
-    // mass centre held, mass free: h = m c₀ on link 2
+    // mass centre and inertia about it held, mass free: h = m c₀, I_O − m S(c₀) = I_C₀ on link 2
     let mut rule = LinkRule::new(1);
     rule.com = false;
     rule.inertia = false;
     let request = SimplifyRequest { links: vec![rule], ..SimplifyRequest::new(SimplifyTarget::CONSTANT) };
-    let r = simplify(&robot, &request).unwrap();
-    if r.feasible {
-        let (c, c0) = (&r.robot.as_ref().unwrap().links()[1].inertial, &robot.links()[1].inertial);
-        assert!((c.com.clone() - c0.com.clone()).norm() <= 1e-9 && (c.inertia.zz - c0.inertia.zz).abs() <= 1e-9);
-    } else {
-        assert!(r.reason.is_some());
-    }
+    let r = simplify(&robot, &SimplifyRequest { allow_free: true, ..request }).unwrap();
+    // infeasible even with the free mode: links 2 and 3 together must become axisymmetric
+    // about axis 2 (paper-notes §4, condition 3), which needs link 2's own inertia changed
+    assert!(!r.feasible, "{:?}", r.changes);
+    let reason = r.reason.unwrap();
+    assert!(reason.contains("link 2") && reason.contains("degenerate"), "{reason}");
 
     // inconsistent: inertia held while the mass centre moves
     let mut rule = LinkRule::new(1);

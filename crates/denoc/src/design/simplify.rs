@@ -555,8 +555,12 @@ pub fn simplify(robot: &Robot, request: &SimplifyRequest) -> Result<SimplifyRepo
         None => robot.clone(),
     };
     let n = work.dof();
-    let joints = targeted_joints(&work, request.joints.as_deref())?;
-    let scope = Scope::new(&work, &joints, request.elements.as_deref(), request.joints.is_some())?;
+    let scope = Scope::new(
+        &work,
+        &targeted_joints(&work, request.joints.as_deref())?,
+        request.elements.as_deref(),
+        request.joints.is_some(),
+    )?;
     for rule in &request.links {
         if rule.link >= n {
             return Err(Error::Unsupported(format!(
@@ -589,7 +593,7 @@ pub fn simplify(robot: &Robot, request: &SimplifyRequest) -> Result<SimplifyRepo
         for (k, link) in problem.links.iter_mut().enumerate() {
             link.name = work.links()[k].name.clone();
             let rule = request.links.iter().rev().find(|r| r.link == k).cloned().unwrap_or_else(|| LinkRule::new(k));
-            apply_rule(link, &rule, &pi0.as_slice()[10 * k..10 * k + 10]);
+            apply_rule(link, &rule);
             if (mode == DesignMode::GainOnly || rule.counter_masses_only) && !rule.is_fixed() {
                 link.gain_only = true;
                 link.added_reach = Some(request.reach_factor * link.scale.length.max(length));
@@ -621,12 +625,14 @@ pub fn simplify(robot: &Robot, request: &SimplifyRequest) -> Result<SimplifyRepo
             solver_log.push(format!("{mode}: the design does not compile as a model"));
             continue;
         };
-        let verification = verify_design(&new_work, request.target, &scope, request.samples, request.seed)?;
+        let exact = analysis::exact_bounds(&new_work)?;
+        let verification = verify_with(&new_work, &exact, request.target, &scope, request.samples, request.seed)?;
         if verification.passed {
+            let design = Design { robot: new_work, exact, verification, pi };
             if mode == DesignMode::Free && !request.allow_free {
-                free_alternative = Some((new_work, verification, pi));
+                free_alternative = Some(design);
             } else {
-                found = Some((mode, new_work, verification, pi));
+                found = Some((mode, design));
             }
             break;
         }
@@ -642,10 +648,11 @@ pub fn simplify(robot: &Robot, request: &SimplifyRequest) -> Result<SimplifyRepo
         ));
     }
 
-    let before = analysis::exact_bounds(&work)?.gim_mean;
+    let original = analysis::exact_bounds(&work)?;
+    let before = &original.gim_mean;
     let mut report = SimplifyReport {
         target: request.target,
-        joints: joints.clone(),
+        joints: scope.joints.clone(),
         elements: if scope.elements { scope.pairs.iter().copied().filter(|(r, c)| r >= c).collect() } else { vec![] },
         lump: request.lump.clone(),
         feasible: false,
@@ -665,14 +672,14 @@ pub fn simplify(robot: &Robot, request: &SimplifyRequest) -> Result<SimplifyRepo
         solver_log,
     };
     match found {
-        Some((mode, new_work, verification, pi)) => {
+        Some((mode, Design { robot: new_work, exact, verification, pi })) => {
             let full_pi0 = robot_parameters(robot);
             let mut full_pi = full_pi0.clone();
             for j in 0..pi.len() {
                 full_pi[j] += pi[j] - pi0[j];
             }
             let full = renamed(robot_with_parameters(robot, &full_pi)?, request.target)?;
-            let gim = chop(analysis::exact_bounds(&new_work)?.gim_mean);
+            let gim = chop(exact.gim_mean);
             report.changes = link_changes(robot, &full, &full_pi0, &full_pi, mode);
             report.added_mass = full.total_mass() - robot.total_mass();
             report.motor_inertia = (0..n).map(|i| [before[(i, i)], gim[(i, i)]]).collect();
@@ -686,28 +693,11 @@ pub fn simplify(robot: &Robot, request: &SimplifyRequest) -> Result<SimplifyRepo
             report.forced_degenerate = vec![];
         }
         None => {
-            let unbalanceable = unbalanceable_prismatic(&work, &joints, request)?;
-            let mut reason =
-                reason_text(&work, request.target, &parallel_axes, &forced_degenerate, &blocking, &unbalanceable);
-            let held = |c: super::Constraint| holding.contains(&c);
-            if forced_degenerate.is_empty() && !blocking.is_empty() {
-                let mut hints = Vec::new();
-                if held(super::Constraint::AddedReach) {
-                    hints.push(format!(
-                        "the counter-masses' reach (reach factor {}) holds them: a larger --reach-factor may do",
-                        request.reach_factor
-                    ));
-                }
-                if held(super::Constraint::MaxAddedMass) {
-                    hints.push("the largest added mass holds them".to_string());
-                }
-                if !hints.is_empty() {
-                    reason += &format!(" ({})", hints.join("; "));
-                }
-            }
-            report.reason = Some(reason);
-            if let Some((new_work, verification, pi)) = free_alternative {
-                let mut alt = free_mode_alternative(&work, &new_work, &verification, &pi0, &pi)?;
+            let unbalanceable = unbalanceable_prismatic(&work, &scope.joints, request)?;
+            let blocked = Blocked { degenerate: &forced_degenerate, blocking: &blocking, holding: &holding };
+            report.reason = Some(reason_text(&work, request, &parallel_axes, &blocked, &unbalanceable));
+            if let Some(design) = free_alternative {
+                let mut alt = free_mode_alternative(&work, design, &pi0);
                 alt.options = Some(options_of(&SimplifyRequest { allow_free: true, ..request.clone() }, robot.dof()));
                 report.alternatives.push(alt);
             }
@@ -721,7 +711,7 @@ pub fn simplify(robot: &Robot, request: &SimplifyRequest) -> Result<SimplifyRepo
                 report.alternatives.extend(lumped_alternative(robot, request, &forced_degenerate)?);
             }
             if let Some(pi) = nearest.filter(|_| !hopeless) {
-                report.alternatives.extend(nearest_alternative(&work, request, &scope, &pi)?);
+                report.alternatives.extend(nearest_alternative(&work, &original, request, &scope, &pi)?);
             }
             let varying: Vec<String> = report
                 .alternatives
@@ -758,6 +748,14 @@ fn targeted_joints(work: &Robot, joints: Option<&[usize]>) -> Result<Vec<usize>>
     out.sort_unstable();
     out.dedup();
     Ok(out)
+}
+
+/// A design that passed its verification, with what was computed on the way.
+struct Design {
+    robot: Robot,
+    exact: analysis::ExactBounds,
+    verification: Verification,
+    pi: DVector<f64>,
 }
 
 /// What a (partial) target covers: the joints whose gravity and Coriolis terms are checked
@@ -816,7 +814,7 @@ impl Scope {
 }
 
 /// The link options of one rule (mass, first moment and inertia holds, bounds, weight).
-fn apply_rule(link: &mut super::LinkOptions, rule: &LinkRule, p0: &[f64]) {
+fn apply_rule(link: &mut super::LinkOptions, rule: &LinkRule) {
     if !rule.mass {
         link.fixed[0] = true;
     }
@@ -833,7 +831,6 @@ fn apply_rule(link: &mut super::LinkOptions, rule: &LinkRule, p0: &[f64]) {
     if let Some(w) = rule.weight {
         link.weight = w;
     }
-    debug_assert_eq!(p0.len(), 10);
 }
 
 /// Affine rows `A π = b` of the holds that are not plain fixed parameters: mass centre held
@@ -1036,15 +1033,24 @@ fn span(what: &str, first: usize, last: usize) -> String {
     }
 }
 
+/// What the solver found in the way: links forced degenerate, links that block the target,
+/// and the constraints holding the latter.
+struct Blocked<'a> {
+    degenerate: &'a [usize],
+    blocking: &'a [usize],
+    holding: &'a [super::Constraint],
+}
+
 /// The reason text of an infeasible target.
 fn reason_text(
     robot: &Robot,
-    target: SimplifyTarget,
+    request: &SimplifyRequest,
     parallel: &[(usize, usize)],
-    degenerate: &[usize],
-    blocking: &[usize],
+    blocked: &Blocked,
     unbalanceable: &[usize],
 ) -> String {
+    let target = request.target;
+    let (degenerate, blocking) = (blocked.degenerate, blocked.blocking);
     let mut lines = Vec::new();
     if target.gim == GimTarget::Decoupled {
         for &(i, j) in parallel {
@@ -1090,7 +1096,25 @@ fn reason_text(
              changes and bounds"
         ));
     }
-    lines.join("; ")
+    let mut reason = lines.join("; ");
+    // which bound holds the blocking links, when one of the user's (or the default reach) does
+    if degenerate.is_empty() && !blocking.is_empty() {
+        let held = |c: super::Constraint| blocked.holding.contains(&c);
+        let mut hints = Vec::new();
+        if held(super::Constraint::AddedReach) {
+            hints.push(format!(
+                "the counter-masses' reach (reach factor {}) holds them: a larger --reach-factor may do",
+                request.reach_factor
+            ));
+        }
+        if held(super::Constraint::MaxAddedMass) {
+            hints.push("the largest added mass holds them".to_string());
+        }
+        if !hints.is_empty() {
+            reason += &format!(" ({})", hints.join("; "));
+        }
+    }
+    reason
 }
 
 /// For an infeasible target whose degenerate links are the distal ones from link k+1 on:
@@ -1184,20 +1208,15 @@ fn options_of(request: &SimplifyRequest, dof: usize) -> String {
 
 /// The design of the free mode when only counter-masses were allowed: what moving material
 /// would achieve.
-fn free_mode_alternative(
-    work: &Robot,
-    new_work: &Robot,
-    verification: &Verification,
-    pi0: &DVector<f64>,
-    pi: &DVector<f64>,
-) -> Result<Alternative> {
+fn free_mode_alternative(work: &Robot, design: Design, pi0: &DVector<f64>) -> Alternative {
+    let Design { robot: new_work, exact, verification, pi } = design;
     let moved: Vec<String> = (0..work.dof())
         .filter(|&k| (0..10).any(|p| pi[10 * k + p] != pi0[10 * k + p]))
         .map(|k| format!("{}", k + 1))
         .collect();
     let added = new_work.total_mass() - work.total_mass();
-    let gim = chop(analysis::exact_bounds(new_work)?.gim_mean);
-    Ok(Alternative {
+    let gim = chop(exact.gim_mean);
+    Alternative {
         summary: format!(
             "letting mass centres and inertias move (links {}; {} kg of material {} in all) meets the target, verified",
             moved.join(", "),
@@ -1208,13 +1227,14 @@ fn free_mode_alternative(
         max_variation: Some(verification.max_variation),
         verified: verification.passed,
         ..Alternative::note(String::new(), None)
-    })
+    }
 }
 
 /// The nearest realizable design of the last solver run (targets not met): how much of the
 /// variation it removes.
 fn nearest_alternative(
     work: &Robot,
+    work_exact: &analysis::ExactBounds,
     request: &SimplifyRequest,
     scope: &Scope,
     pi: &DVector<f64>,
@@ -1226,8 +1246,9 @@ fn nearest_alternative(
         return Ok(None);
     };
     let samples = request.samples.min(200);
-    let before = verify_design(work, request.target, scope, samples, request.seed)?;
-    let after = verify_design(&near, request.target, scope, samples, request.seed)?;
+    let exact = analysis::exact_bounds(&near)?;
+    let before = verify_with(work, work_exact, request.target, scope, samples, request.seed)?;
+    let after = verify_with(&near, &exact, request.target, scope, samples, request.seed)?;
     if after.max_variation.is_nan() || after.max_variation >= before.max_variation {
         return Ok(None);
     }
@@ -1242,7 +1263,6 @@ fn nearest_alternative(
     };
     let after_variation = after.max_variation;
     // which elements still vary there (exact coefficients of the nearest design itself)
-    let exact = analysis::exact_bounds(&near)?;
     let scale = scope.scale(&exact.gim_mean);
     let mut varying: Vec<((usize, usize), f64)> = scope
         .pairs
@@ -1414,19 +1434,21 @@ fn renamed(robot: Robot, target: SimplifyTarget) -> Result<Robot> {
 /// ```
 pub fn verify(robot: &Robot, target: SimplifyTarget, samples: usize, seed: u64) -> Result<Verification> {
     let joints: Vec<usize> = (0..robot.dof()).collect();
-    verify_design(robot, target, &Scope::new(robot, &joints, None, false)?, samples, seed)
+    let exact = analysis::exact_bounds(robot)?;
+    verify_with(robot, &exact, target, &Scope::new(robot, &joints, None, false)?, samples, seed)
 }
 
-/// [`verify`] for what a partial target covers.
-fn verify_design(
+/// [`verify`] for what a partial target covers, with the arm's exact bounds computed by the
+/// caller (who needs them too).
+fn verify_with(
     robot: &Robot,
+    exact: &analysis::ExactBounds,
     target: SimplifyTarget,
     scope: &Scope,
     samples: usize,
     seed: u64,
 ) -> Result<Verification> {
     let n = robot.dof();
-    let exact = analysis::exact_bounds(robot)?;
     let mean = &exact.gim_mean;
     let (joints, pairs) = (&scope.joints, &scope.pairs);
     let scale = scope.scale(mean);

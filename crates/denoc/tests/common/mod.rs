@@ -1,0 +1,34 @@
+//! Test arms shared by several integration tests.
+
+use denoc::model::dh::{DhConvention, DhLink, DhRow, DhTable};
+use denoc::model::Inertial;
+use denoc::spatial::{JointKind, Sym3, Vec3};
+use denoc::Robot;
+
+/// A spatial 2R arm, α1 = 90°, with a general (non-symmetric) link 2.
+pub fn spatial_2r(link2: Inertial) -> Robot {
+    let rows = vec![
+        DhRow { a: 0.3, alpha: std::f64::consts::FRAC_PI_2, d: 0.2, theta: 0.0, kind: JointKind::Revolute },
+        DhRow { a: 0.5, alpha: 0.0, d: 0.0, theta: 0.0, kind: JointKind::Revolute },
+    ];
+    let table = DhTable { convention: DhConvention::Standard, rows };
+    let link1 = Inertial {
+        mass: 3.0,
+        com: Vec3::new(-0.1, 0.05, 0.02),
+        inertia: Sym3::new(0.02, 0.03, 0.025, 0.001, 0.002, -0.001),
+    };
+    let links = vec![
+        DhLink { joint: "j1".into(), link: "l1".into(), inertial: link1, limits: None },
+        DhLink { joint: "j2".into(), link: "l2".into(), inertial: link2, limits: None },
+    ];
+    Robot::new(table.to_spec("spatial-2r", "test", &links, Vec3::new(0.0, 0.0, -9.81))).unwrap()
+}
+
+/// A link 2 with products of inertia and an off-axis mass centre.
+pub fn general_link2() -> Inertial {
+    Inertial {
+        mass: 2.0,
+        com: Vec3::new(-0.2, 0.03, -0.04),
+        inertia: Sym3::new(0.01, 0.04, 0.045, 0.002, -0.001, 0.003),
+    }
+}

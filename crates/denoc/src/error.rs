@@ -72,8 +72,95 @@ pub enum Error {
         value: f64,
     },
     /// An option or request the library does not support.
+    ///
+    /// Deprecated catch-all, being replaced by the structured variants below; no new code
+    /// uses it.
     #[error("{0}")]
     Unsupported(String),
+    /// A setting or argument is outside the values it can take.
+    ///
+    /// `what` names the setting in the library's terms (e.g. `"reach factor"`,
+    /// `"design options of link 3 ('forearm'), field com_box"`), never a CLI flag; the CLI maps
+    /// it to its flag.
+    #[error("{what} = {value}: {reason}")]
+    InvalidOption {
+        /// The setting, in the library's words.
+        what: String,
+        /// The value given, as text.
+        value: String,
+        /// Why it is refused and what it must be.
+        reason: String,
+    },
+    /// A request would take more time or memory than the limit allows; nothing was computed.
+    #[error("{what}: {size} {unit} is more than the limit of {limit} {unit}{}", hint.as_deref().map(|h| format!("; {h}")).unwrap_or_default())]
+    TooLarge {
+        /// What would grow (e.g. `"symbolic analysis of the 12-joint arm"`).
+        what: String,
+        /// Its size, in `unit` (saturates at `u64::MAX`).
+        size: u64,
+        /// The largest size accepted.
+        limit: u64,
+        /// The unit of `size` and `limit` (e.g. `"grid points"`, `"bytes"`, `"steps"`).
+        unit: &'static str,
+        /// How to raise the limit, in the library's terms, when it can be raised.
+        hint: Option<String>,
+    },
+    /// A symbol name is not one of the model's (or not one that may be used here).
+    #[error("unknown symbol '{name}'{}", if known.is_empty() { String::new() } else { format!(": the model's symbols are {}", known.join(", ")) })]
+    UnknownSymbol {
+        /// The name given.
+        name: String,
+        /// The names that exist.
+        known: Vec<String>,
+    },
+    /// An index (1-based in the message) names a joint, link or element the arm does not have.
+    #[error("{what} {index} does not exist: the {arm} has {count}")]
+    OutOfRange {
+        /// What the index counts (`"joint"`, `"link"`, `"element row"`).
+        what: &'static str,
+        /// The 1-based index given.
+        index: usize,
+        /// How many there are.
+        count: usize,
+        /// The arm it was applied to, e.g. `"arm"`, `"lumped arm"`.
+        arm: String,
+    },
+    /// Two inputs each valid on their own cannot be used together.
+    #[error("{what}: {reason}")]
+    Conflict {
+        /// The inputs in question.
+        what: String,
+        /// Why they do not fit together.
+        reason: String,
+    },
+    /// A requested body or parameter set is not physically realizable.
+    #[error("{what} is not physical: {reason}")]
+    NotPhysical {
+        /// The body or change in question.
+        what: String,
+        /// Which condition fails, with the number.
+        reason: String,
+    },
+    /// An expression is not of the degree an operation needs (e.g. a linear decomposition of a
+    /// term of degree 2).
+    #[error("the term {term} has degree {degree} in the chosen parameters; {needed}")]
+    Degree {
+        /// The offending term, printed.
+        term: String,
+        /// Its degree.
+        degree: usize,
+        /// What the operation needs.
+        needed: String,
+    },
+    /// Output could not be produced (serialization or drawing failed); a bug unless the data
+    /// were not finite.
+    #[error("cannot write {what}: {reason}")]
+    Output {
+        /// What was being written.
+        what: String,
+        /// The underlying failure.
+        reason: String,
+    },
     /// A simulation could not continue: the step size of the adaptive integrator fell below
     /// what the time resolution allows, the step budget ran out, or the state stopped being
     /// finite (the arm's dynamics or the controller blew up).

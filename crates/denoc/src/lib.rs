@@ -29,6 +29,7 @@ pub mod scalar;
 pub mod simulate;
 pub mod spatial;
 pub mod symbolic;
+pub mod text;
 
 pub use error::{Error, Result};
 pub use model::Robot;

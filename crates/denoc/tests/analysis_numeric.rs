@@ -281,10 +281,10 @@ fn spatial_2r_classes_and_invariance_system() {
     // M21 has first harmonics only (perpendicular axes): no constant term
     assert_eq!(a.element(1, 0).unwrap().value.mean, 0.0);
 
-    // M11: cos q2, sin q2 ∝ h2x, h2y (through the offset a1), cos 2q2 ∝ I2xx − I2yy,
-    // sin 2q2 ∝ I2xy; M21: cos q2, sin q2 ∝ I2yz, I2xz — six independent rows.
+    // M11: cos q2, sin q2 ∝ h2x, h2y (through the offset a1), cos 2q2 ∝ IO2xx − IO2yy,
+    // sin 2q2 ∝ IO2xy; M21: cos q2, sin q2 ∝ IO2yz, IO2xz — six independent rows.
     let constant = invariance_system(&robot, &Target::Constant).unwrap();
-    assert_eq!(constant.involved(), vec!["h2x", "h2y", "I2xx", "I2yy", "I2xy", "I2xz", "I2yz"]);
+    assert_eq!(constant.involved(), vec!["h2x", "h2y", "IO2xx", "IO2yy", "IO2xy", "IO2xz", "IO2yz"]);
     assert_eq!((constant.rank, constant.nullity), (6, 14));
     // M21's constant term vanishes for every parameter choice: decoupling costs nothing more
     assert_eq!(constant.zero_mean_elements, vec![[2, 1]]);
@@ -321,19 +321,19 @@ fn planar_2r_invariance_system() {
     assert!((&constant.a * &constant.null_space).amax() < 1e-9);
     // parameters that never enter the GIM of a planar arm about z: zero columns
     let absent: Vec<&str> = constant.absent.iter().map(|&j| constant.cols[j].name.as_str()).collect();
-    for name in ["m1", "h1x", "h1y", "h1z", "I1xx", "I1yy", "h2z", "I2xx", "I2yy", "I2xy", "I2xz", "I2yz"] {
+    for name in ["m1", "h1x", "h1y", "h1z", "IO1xx", "IO1yy", "h2z", "IO2xx", "IO2yy", "IO2xy", "IO2xz", "IO2yz"] {
         assert!(absent.contains(&name), "{name} should never enter the GIM: {absent:?}");
     }
-    for name in ["I1zz", "m2", "h2x", "h2y", "I2zz"] {
+    for name in ["IO1zz", "m2", "h2x", "h2y", "IO2zz"] {
         assert!(!absent.contains(&name), "{name} enters the GIM");
     }
-    // decoupled adds the mean of M21, which is the mean of M22 = I2zz about O2 (> 0 for a
-    // physical link): the only extra row involves I2zz alone
+    // decoupled adds the mean of M21, which is the mean of M22 = IO2zz about O2 (> 0 for a
+    // physical link): the only extra row involves IO2zz alone
     let decoupled = invariance_system(&robot, &Target::Decoupled).unwrap();
-    assert_eq!(decoupled.involved(), vec!["h2x", "h2y", "I2zz"]);
+    assert_eq!(decoupled.involved(), vec!["h2x", "h2y", "IO2zz"]);
     assert_eq!(decoupled.rank, 3);
     let mean_row = decoupled.rows.iter().position(|r| (r.row, r.col, r.basis.as_str()) == (2, 1, "1")).unwrap();
-    let izz = decoupled.cols.iter().position(|c| c.name == "I2zz").unwrap();
+    let izz = decoupled.cols.iter().position(|c| c.name == "IO2zz").unwrap();
     for j in 0..decoupled.cols.len() {
         let expected = if j == izz { 1.0 } else { 0.0 };
         assert!((decoupled.a[(mean_row, j)] - expected).abs() < 1e-12);
@@ -398,14 +398,14 @@ fn fig3_conditions_match_paper_notes() {
     let a = analyze(&robot, &AnalyzeOptions { conditions: true, ..Default::default() }).unwrap();
     let i32 = a.element(2, 1).unwrap();
     assert_eq!(i32.conditions, vec!["h3x = 0", "h3y = 0"]);
-    // with h3 on the axis the mean of i32 is I3zz about O3 = i33: zero only if I3zz = 0
-    assert_eq!(i32.zero_conditions, vec!["I3zz = 0"]);
+    // with h3 on the axis the mean of i32 is IO3zz about O3 = i33: zero only if IO3zz = 0
+    assert_eq!(i32.zero_conditions, vec!["IO3zz = 0"]);
     let i11 = a.element(0, 0).unwrap();
-    for c in ["h3x = 0", "h3y = 0", "I3xx - I3yy = 0", "I3xy = 0", "I2xy = 0"] {
+    for c in ["h3x = 0", "h3y = 0", "IO3xx - IO3yy = 0", "IO3xy = 0", "IO2xy = 0"] {
         assert!(i11.conditions.iter().any(|x| x == c), "{c} missing from {:?}", i11.conditions);
     }
-    // links 2+3 axisymmetric about axis 2: I2xx − I2yy balances m3 a2² (a2 = 0.5 m)
-    assert!(i11.conditions.iter().any(|x| x == "I2xx - I2yy - 0.25*m3 = 0"), "{:?}", i11.conditions);
+    // links 2+3 axisymmetric about axis 2: IO2xx − IO2yy balances m3 a2² (a2 = 0.5 m)
+    assert!(i11.conditions.iter().any(|x| x == "IO2xx - IO2yy - 0.25*m3 = 0"), "{:?}", i11.conditions);
     assert!(a.element(2, 2).unwrap().conditions.is_empty());
 }
 
@@ -417,9 +417,9 @@ fn fig3_partial_target_on_the_parallel_block() {
     let block = invariance_system(&robot, &Target::Block { joints: vec![1, 2], decoupled: false }).unwrap();
     assert_eq!(block.involved(), vec!["h3x", "h3y"]);
     assert_eq!(block.rank, 2);
-    // diagonal as well: the mean of i32 is I3zz about O3, which a physical link cannot zero
+    // diagonal as well: the mean of i32 is IO3zz about O3, which a physical link cannot zero
     let diagonal = invariance_system(&robot, &Target::Block { joints: vec![1, 2], decoupled: true }).unwrap();
-    assert_eq!(diagonal.involved(), vec!["h3x", "h3y", "I3zz"]);
+    assert_eq!(diagonal.involved(), vec!["h3x", "h3y", "IO3zz"]);
     assert_eq!(diagonal.rank, 3);
 }
 

@@ -3,7 +3,7 @@
 //! expressions, `--set` values and the error messages.
 
 use denoc::dynamics::{self, JointPosition, Workspace};
-use denoc::model::symbolic_model::inertial_symbol_names;
+use denoc::model::written_parameter_names;
 use denoc::model::{self, parse_set, samples, toml_format, SymbolicModel};
 use denoc::spatial::{JointKind, Mat3};
 use denoc::symbolic::{Atom, Poly};
@@ -49,7 +49,7 @@ fn parse_message(r: denoc::Result<impl std::fmt::Debug>) -> (Option<usize>, Stri
 }
 
 /// Physically valid random values for every symbol of `model`: per link k (standard names
-/// of `inertial_symbol_names`) a mass 0.5–5 kg, a mass centre within 0.3 m and the central
+/// of `written_parameter_names`) a mass 0.5–5 kg, a mass centre within 0.3 m and the central
 /// inertia of a random box turned by a random rotation; any other symbol is a length in
 /// (−0.6, 0.6) m.
 fn random_values(model: &SymbolicModel, rng: &mut ChaCha8Rng) -> Vec<(String, f64)> {
@@ -80,7 +80,7 @@ fn random_values(model: &SymbolicModel, rng: &mut ChaCha8Rng) -> Vec<(String, f6
             entry(0, 2),
             entry(1, 2),
         ];
-        for (name, v) in inertial_symbol_names(k).into_iter().zip(values) {
+        for (name, v) in written_parameter_names(k).into_iter().zip(values) {
             by_name.insert(name, v);
         }
     }
@@ -157,7 +157,7 @@ fn fig3_symbolic_model_has_its_34_named_parameters_in_order_of_use() {
         if k > 0 {
             expected.push(format!("a{}", k + 1));
         }
-        expected.extend(inertial_symbol_names(k));
+        expected.extend(written_parameter_names(k));
     }
     assert_eq!(names, expected);
     for (k, s) in model.symbols.iter().enumerate() {

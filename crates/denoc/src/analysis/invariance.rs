@@ -28,84 +28,25 @@ use std::collections::BTreeMap;
 /// norm) count as zero in [`InvarianceSystem::rank`].
 pub const RANK_TOLERANCE: f64 = 1e-9;
 
-/// One of the 10 standard inertial parameters of a link.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
-pub enum StandardParameter {
-    /// Mass m (kg).
-    M,
-    /// First moment h_x = m c_x (kg·m).
-    Hx,
-    /// First moment h_y = m c_y (kg·m).
-    Hy,
-    /// First moment h_z = m c_z (kg·m).
-    Hz,
-    /// Inertia entry I_xx about the link-frame origin (kg·m²).
-    Ixx,
-    /// Inertia entry I_yy about the link-frame origin.
-    Iyy,
-    /// Inertia entry I_zz about the link-frame origin.
-    Izz,
-    /// Inertia entry I_xy (the tensor entry, not its negative).
-    Ixy,
-    /// Inertia entry I_xz.
-    Ixz,
-    /// Inertia entry I_yz.
-    Iyz,
-}
+pub use crate::model::StandardParameter;
 
-impl StandardParameter {
-    /// The 10 parameters in the order of π_k.
-    pub const ALL: [StandardParameter; 10] = [
-        StandardParameter::M,
-        StandardParameter::Hx,
-        StandardParameter::Hy,
-        StandardParameter::Hz,
-        StandardParameter::Ixx,
-        StandardParameter::Iyy,
-        StandardParameter::Izz,
-        StandardParameter::Ixy,
-        StandardParameter::Ixz,
-        StandardParameter::Iyz,
-    ];
-
-    /// Its name for link `link` (1-based): `m2`, `h2x`, `I2xy`.
-    pub fn name(self, link: usize) -> String {
-        match self {
-            StandardParameter::M => format!("m{link}"),
-            StandardParameter::Hx => format!("h{link}x"),
-            StandardParameter::Hy => format!("h{link}y"),
-            StandardParameter::Hz => format!("h{link}z"),
-            StandardParameter::Ixx => format!("I{link}xx"),
-            StandardParameter::Iyy => format!("I{link}yy"),
-            StandardParameter::Izz => format!("I{link}zz"),
-            StandardParameter::Ixy => format!("I{link}xy"),
-            StandardParameter::Ixz => format!("I{link}xz"),
-            StandardParameter::Iyz => format!("I{link}yz"),
-        }
-    }
-
-    /// The link body with π = e_self (first moments: with an added unit mass, see the module
-    /// documentation).
-    fn unit_inertial(self) -> Inertial {
-        let unit = |x: f64, y: f64, z: f64| Vec3::new(x, y, z);
-        let point = |c: Vec3, i: Sym3| Inertial { mass: 1.0, com: c, inertia: i };
-        let inertia = |i: Sym3| Inertial { mass: 0.0, com: Vec3::zero(), inertia: i };
-        match self {
-            StandardParameter::M => point(Vec3::zero(), Sym3::zero()),
-            StandardParameter::Hx => point(unit(1.0, 0.0, 0.0), Sym3::new(0.0, -1.0, -1.0, 0.0, 0.0, 0.0)),
-            StandardParameter::Hy => point(unit(0.0, 1.0, 0.0), Sym3::new(-1.0, 0.0, -1.0, 0.0, 0.0, 0.0)),
-            StandardParameter::Hz => point(unit(0.0, 0.0, 1.0), Sym3::new(-1.0, -1.0, 0.0, 0.0, 0.0, 0.0)),
-            StandardParameter::Ixx => inertia(Sym3::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0)),
-            StandardParameter::Iyy => inertia(Sym3::new(0.0, 1.0, 0.0, 0.0, 0.0, 0.0)),
-            StandardParameter::Izz => inertia(Sym3::new(0.0, 0.0, 1.0, 0.0, 0.0, 0.0)),
-            StandardParameter::Ixy => inertia(Sym3::new(0.0, 0.0, 0.0, 1.0, 0.0, 0.0)),
-            StandardParameter::Ixz => inertia(Sym3::new(0.0, 0.0, 0.0, 0.0, 1.0, 0.0)),
-            StandardParameter::Iyz => inertia(Sym3::new(0.0, 0.0, 0.0, 0.0, 0.0, 1.0)),
-        }
-    }
-
-    fn is_first_moment(self) -> bool {
-        matches!(self, StandardParameter::Hx | StandardParameter::Hy | StandardParameter::Hz)
+/// The link body with π = e_param (first moments: with an added unit mass, see the module
+/// documentation).
+fn unit_inertial(param: StandardParameter) -> Inertial {
+    let unit = |x: f64, y: f64, z: f64| Vec3::new(x, y, z);
+    let point = |c: Vec3, i: Sym3| Inertial { mass: 1.0, com: c, inertia: i };
+    let inertia = |i: Sym3| Inertial { mass: 0.0, com: Vec3::zero(), inertia: i };
+    match param {
+        StandardParameter::M => point(Vec3::zero(), Sym3::zero()),
+        StandardParameter::Hx => point(unit(1.0, 0.0, 0.0), Sym3::new(0.0, -1.0, -1.0, 0.0, 0.0, 0.0)),
+        StandardParameter::Hy => point(unit(0.0, 1.0, 0.0), Sym3::new(-1.0, 0.0, -1.0, 0.0, 0.0, 0.0)),
+        StandardParameter::Hz => point(unit(0.0, 0.0, 1.0), Sym3::new(-1.0, -1.0, 0.0, 0.0, 0.0, 0.0)),
+        StandardParameter::Ixx => inertia(Sym3::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0)),
+        StandardParameter::Iyy => inertia(Sym3::new(0.0, 1.0, 0.0, 0.0, 0.0, 0.0)),
+        StandardParameter::Izz => inertia(Sym3::new(0.0, 0.0, 1.0, 0.0, 0.0, 0.0)),
+        StandardParameter::Ixy => inertia(Sym3::new(0.0, 0.0, 0.0, 1.0, 0.0, 0.0)),
+        StandardParameter::Ixz => inertia(Sym3::new(0.0, 0.0, 0.0, 0.0, 1.0, 0.0)),
+        StandardParameter::Iyz => inertia(Sym3::new(0.0, 0.0, 0.0, 0.0, 0.0, 1.0)),
     }
 }
 
@@ -249,15 +190,7 @@ impl InvarianceSystem {
 /// assert_eq!(pi[10], 1.5); // m2
 /// ```
 pub fn standard_parameters(robot: &Robot) -> DVector<f64> {
-    let mut pi = DVector::zeros(10 * robot.dof());
-    for (k, s) in robot.spatial_inertias().iter().enumerate() {
-        let i = &s.inertia;
-        let values = [s.mass, s.h.x, s.h.y, s.h.z, i.xx, i.yy, i.zz, i.xy, i.xz, i.yz];
-        for (p, v) in values.iter().enumerate() {
-            pi[10 * k + p] = *v;
-        }
-    }
-    pi
+    DVector::from_iterator(10 * robot.dof(), robot.standard_parameters().into_iter().flatten())
 }
 
 /// The invariance system of `target` for `robot`'s kinematics (default tolerances).
@@ -477,7 +410,7 @@ pub(crate) fn unit_arm(robot: &Robot, k: usize, param: StandardParameter) -> Rob
         .enumerate()
         .map(|(i, l)| Link {
             name: l.name.clone(),
-            inertial: if i == k { param.unit_inertial() } else { massless.clone() },
+            inertial: if i == k { unit_inertial(param) } else { massless.clone() },
         })
         .collect();
     Robot::from_compiled(

@@ -6,6 +6,7 @@
 
 pub mod dh;
 mod lump;
+pub mod parameters;
 mod robot;
 pub mod samples;
 pub mod symbolic_model;
@@ -14,6 +15,9 @@ pub mod urdf;
 mod validate;
 
 pub use dh::{DhConvention, DhRow, DhTable};
+pub use parameters::{
+    spatial_inertia_of, standard_parameters_of, written_parameter_names, LinkParameters, StandardParameter,
+};
 pub use robot::{Inertial, Joint, JointSpec, Limits, Link, LinkSpec, Robot, RobotSpec};
 pub use symbolic_model::{parse_set, Symbol, SymbolicModel};
 pub use validate::{check_inertial, Problem, Severity, INERTIA_RTOL};

@@ -223,7 +223,7 @@ impl SymbolicModel {
     }
 
     /// Make every inertial parameter of `link` (0-based) a symbol with the standard names
-    /// of [`inertial_symbol_names`] (`m{k}`, `d{k}x..z`, `I{k}xx..yz`, k = link + 1), whose
+    /// of [`super::written_parameter_names`] (`m{k}`, `d{k}x..z`, `I{k}xx..yz`, k = link + 1), whose
     /// defaults are the current values. The parameters are those of the model as written:
     /// for a TOML model the mass centre and inertia in the file's link frame (DH frame i, or
     /// from the proximal axis with `com_from = "proximal"`); for a model built by
@@ -250,7 +250,7 @@ impl SymbolicModel {
                 if n == 1 { "" } else { "s" }
             )));
         };
-        let names = inertial_symbol_names(link);
+        let names = super::written_parameter_names(link);
         let fields = inertial_params(l);
         for (name, p) in names.iter().zip(&fields) {
             if let (Param::Value(_), Some(s)) = (p, self.doc.symbols.iter().find(|s| &s.name == name)) {
@@ -468,26 +468,11 @@ impl SymbolicModel {
     }
 }
 
-/// The field names of the ten inertial parameters, in the order of [`inertial_symbol_names`].
+/// The field names of the ten inertial parameters, in the order of [`super::written_parameter_names`].
 const INERTIAL_FIELDS: [&str; 10] =
     ["mass", "com", "com", "com", "inertia.xx", "inertia.yy", "inertia.zz", "inertia.xy", "inertia.xz", "inertia.yz"];
 
-/// The standard names of the ten inertial parameters of `link` (0-based; names 1-based):
-/// mass `m1`, mass centre `d1x`, `d1y`, `d1z`, inertia about the mass centre `I1xx`, `I1yy`,
-/// `I1zz`, `I1xy`, `I1xz`, `I1yz`.
-///
-/// ```
-/// let names = denoc::model::symbolic_model::inertial_symbol_names(2);
-/// assert_eq!(names[0], "m3");
-/// assert_eq!(names[3], "d3z");
-/// assert_eq!(names[9], "I3yz");
-/// ```
-pub fn inertial_symbol_names(link: usize) -> [String; 10] {
-    let k = link + 1;
-    ["m_", "d_x", "d_y", "d_z", "I_xx", "I_yy", "I_zz", "I_xy", "I_xz", "I_yz"].map(|t| t.replace('_', &k.to_string()))
-}
-
-/// The ten inertial parameters of a link as read, in the order of [`inertial_symbol_names`].
+/// The ten inertial parameters of a link as read, in the order of [`super::written_parameter_names`].
 fn inertial_params(l: &DocLink) -> [Param; 10] {
     let ([cx, cy, cz], [xx, yy, zz, xy, xz, yz]) = (l.com, l.inertia);
     [l.mass, cx, cy, cz, xx, yy, zz, xy, xz, yz]

@@ -20,7 +20,7 @@ pub use parameters::{
 };
 pub use robot::{Inertial, Joint, JointSpec, Limits, Link, LinkSpec, Robot, RobotSpec};
 pub use symbolic_model::{parse_set, Symbol, SymbolicModel};
-pub use validate::{check_inertial, Problem, Severity, INERTIA_RTOL};
+pub use validate::{check_inertial, Problem, Severity, INERTIA_RTOL, MAX_INERTIA_TERM};
 
 use crate::{Error, Result};
 use std::path::Path;

@@ -129,6 +129,12 @@ pub fn check_spec(spec: &RobotSpec) -> Vec<Problem> {
                     format!("lower limit {} is above upper limit {}", l.lower, l.upper),
                 ));
             }
+            for (field, v) in [("limit.velocity", l.velocity), ("limit.effort", l.effort)] {
+                if !(v.is_finite() && v >= 0.0) {
+                    let message = format!("{v} must be a finite number not below 0 (0 means unknown)");
+                    out.push(problem(E, "joint", &j.name, field, message));
+                }
+            }
         }
     }
     let mut seen = HashSet::new();
@@ -137,6 +143,57 @@ pub fn check_spec(spec: &RobotSpec) -> Vec<Problem> {
             out.push(problem(E, "link", &l.name, "name", "link name used twice".into()));
         }
         out.extend(check_inertial(&l.name, l.inertial.mass, &l.inertial.com.to_array(), &l.inertial.inertia));
+    }
+    if out.iter().all(|p| p.severity != E) {
+        out.extend(check_scale(spec));
+    }
+    out
+}
+
+/// The largest size of an inertia term (kg·m², or N·m for gravity with |g| in m/s²) that the
+/// kernels accept: every GIM entry, gravity torque and joint force is a sum of such terms,
+/// and the forward dynamics and the Coriolis matrix multiply two of them, so terms up to
+/// 1e100 keep every product far inside f64's range (≈ 1.8e308).
+pub const MAX_INERTIA_TERM: f64 = 1e100;
+
+/// Links whose mass properties, at their distance from the base, give inertia terms beyond
+/// [`MAX_INERTIA_TERM`]: such an arm computes infinities or NaN, so it is refused up front.
+///
+/// For link k at most `r_k = Σ_{j≤k} |p_j| + |c_k|` from the base (the placements' lengths
+/// and its mass centre; a prismatic joint's travel adds its larger limit), its terms are
+/// bounded by `m_k (1 + r_k²)`, `m_k |g| r_k` and `|I_k|`.
+fn check_scale(spec: &RobotSpec) -> Vec<Problem> {
+    let mut out = Vec::new();
+    let g = spec.gravity.norm();
+    let mut reach = 0.0;
+    for (j, l) in spec.joints.iter().zip(&spec.links) {
+        reach += j.placement.translation.norm();
+        if j.kind == crate::spatial::JointKind::Prismatic {
+            reach += j.limits.map_or(0.0, |l| l.lower.abs().max(l.upper.abs()));
+        }
+        if !(reach <= MAX_INERTIA_TERM.sqrt()) {
+            let message = format!(
+                "the joint origins reach {reach:e} m from the base, beyond the {:e} m whose squares the dynamics can carry",
+                MAX_INERTIA_TERM.sqrt()
+            );
+            out.push(problem(Severity::Error, "joint", &j.name, "origin", message));
+            return out;
+        }
+        let m = l.inertial.mass;
+        let r = reach + l.inertial.com.norm();
+        let terms = [
+            ("mass", m * (1.0 + r * r), "kg·m²"),
+            ("mass", m * g * r, "N·m of gravity torque"),
+            ("inertia", l.inertial.inertia.max_abs(), "kg·m²"),
+        ];
+        if let Some((field, size, unit)) = terms.into_iter().find(|t| !(t.1 <= MAX_INERTIA_TERM)) {
+            let message = format!(
+                "mass {m:e} kg at up to {r:e} m from the base gives terms of {size:e} {unit}, beyond the \
+                 {MAX_INERTIA_TERM:e} that the dynamics can carry in f64 (products of such terms overflow); \
+                 check the units"
+            );
+            out.push(problem(Severity::Error, "link", &l.name, field, message));
+        }
     }
     out
 }

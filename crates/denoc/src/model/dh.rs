@@ -126,4 +126,68 @@ impl DhTable {
             dh: Some(self.clone()),
         }
     }
+
+    /// The mass properties of link `i` (0-based) back in the frame the table writes them in
+    /// (DH frame i + 1 of the convention), from the body frame on joint axis i + 1 that
+    /// [`DhTable::to_spec`] puts them in: the inverse of its change of frame. For modified
+    /// DH the two frames are the same.
+    ///
+    /// ```
+    /// let spec = denoc::model::bundled_spec("puma560").unwrap();
+    /// let dh = spec.dh.as_ref().unwrap();
+    /// // PUMA link 3 as the file writes it: r = (−0.0203, −0.0141, 0.070) m in DH frame 3
+    /// let written = dh.inertial_as_written(2, &spec.links[2].inertial);
+    /// let want = [-0.0203, -0.0141, 0.070];
+    /// assert!(written.com.to_array().iter().zip(want).all(|(a, b)| (a - b).abs() < 1e-15));
+    /// ```
+    pub fn inertial_as_written(&self, i: usize, body: &Inertial<f64>) -> Inertial<f64> {
+        match self.convention {
+            DhConvention::Standard => {
+                let row = &self.rows[i];
+                let (ca, sa) = exact_cos_sin(row.alpha);
+                let r = Mat3::rot_x(ca, sa);
+                let com = r.tr_mul_vec(&(&body.com - &Vec3::new(row.a, 0.0, 0.0)));
+                Inertial { mass: body.mass, com, inertia: body.inertia.rotated_tr(&r) }
+            }
+            DhConvention::Modified => body.clone(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod written_frame_tests {
+    use super::*;
+    use crate::spatial::{JointKind, Sym3};
+
+    #[test]
+    fn inertial_as_written_inverts_to_spec_for_both_conventions() {
+        let inertia = Sym3::new(0.3, 0.2, 0.25, 0.01, -0.02, 0.03);
+        let written = Inertial { mass: 1.5, com: Vec3::new(0.1, -0.2, 0.3), inertia: inertia.clone() };
+        for convention in [DhConvention::Standard, DhConvention::Modified] {
+            let rows = vec![
+                DhRow { a: 0.4, alpha: 0.7, d: 0.1, theta: 0.2, kind: JointKind::Revolute },
+                DhRow { a: -0.3, alpha: -1.1, d: 0.5, theta: -0.4, kind: JointKind::Revolute },
+            ];
+            let table = DhTable { convention, rows };
+            let links: Vec<DhLink> = (0..2)
+                .map(|i| DhLink {
+                    joint: format!("j{i}"),
+                    link: format!("l{i}"),
+                    inertial: written.clone(),
+                    limits: None,
+                })
+                .collect();
+            let spec = table.to_spec("t", "test", &links, Vec3::zero());
+            for i in 0..2 {
+                let back = table.inertial_as_written(i, &spec.links[i].inertial);
+                assert!((&back.com - &written.com).max_abs() < 1e-15, "{convention:?}");
+                let d = [back.inertia.xx - inertia.xx, back.inertia.xy - inertia.xy, back.inertia.yz - inertia.yz];
+                assert!(d.iter().all(|x| x.abs() < 1e-15), "{convention:?}: {d:?}");
+            }
+            if convention == DhConvention::Standard {
+                // the body frame differs from DH frame i here, so the test is not an identity
+                assert!((&spec.links[0].inertial.com - &written.com).max_abs() > 0.1);
+            }
+        }
+    }
 }

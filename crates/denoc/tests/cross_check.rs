@@ -22,7 +22,8 @@ fn stanford_follows_the_matlab_kinematics() {
 fn puma_d1_changes_no_joint_torque() {
     let puma = bundled("puma560").unwrap();
     assert_eq!(puma.dh().unwrap().rows[0].d, 0.672);
-    let (q, qd, qdd) = ([0.3, -0.8, 1.1, 0.4, -0.6, 0.9], [0.5, -0.2, 0.3, 0.1, 0.7, -0.4], [1.0, 0.5, -0.3, 0.2, 0.0, 0.8]);
+    let (q, qd, qdd) =
+        ([0.3, -0.8, 1.1, 0.4, -0.6, 0.9], [0.5, -0.2, 0.3, 0.1, 0.7, -0.4], [1.0, 0.5, -0.3, 0.2, 0.0, 0.8]);
     let tau = |robot: &Robot| {
         let mut ws = Workspace::new(robot);
         dynamics::inverse_dynamics(robot, &mut ws, &q, &qd, &qdd).unwrap().to_vec()

@@ -18,6 +18,7 @@ mod inverse;
 mod kinematics;
 mod matrix;
 pub mod reference;
+mod regularity;
 mod workspace;
 
 pub use coriolis::coriolis;
@@ -27,4 +28,5 @@ pub use gravity::{gravity, gravity_at};
 pub use inverse::{inverse_dynamics, inverse_dynamics_at};
 pub use kinematics::{forward_kinematics, forward_kinematics_at_positions, mass_centres};
 pub use matrix::{Gim, JointMatrix};
+pub use regularity::singular_everywhere;
 pub use workspace::{check_vector, JointPosition, Workspace};

@@ -3,8 +3,8 @@
 #
 #   scripts/bench_vs_pinocchio.sh [ROUNDS]        (default 3 rounds)
 #
-# Needs the Pinocchio anchor built: copy ../shared/anchors/pinocchio to $PIN_ANCHOR (default
-# /tmp/pin-anchor), run its ./setup.sh and ./build.sh native16 (see its USING.md). Each round
+# Needs a Pinocchio timing harness built in $PIN_ANCHOR (default /tmp/pin-anchor) with its
+# ./setup.sh and ./build.sh native16; that harness is not in this repository. Each round
 # runs Pinocchio's bench_native16 and then `denoc bench --json` on every robot, both pinned to
 # CPU 1; the report keeps, per robot and kernel, the lowest of the round medians (anything
 # else running on the machine only ever adds time) and prints a markdown table of ratios.

@@ -4,7 +4,7 @@
 Written for SymPy 1.14.0 (Python 3.11); the version in use is printed. Not run by CI.
 
 Method (standard DH, e.g. Spong, Hutchinson & Vidyasagar, "Robot Modeling and Control", ch. 7):
-  * a, alpha, d (and the theta offsets) are read from models/puma560.toml with tomllib;
+  * a, alpha, d (and the theta offsets) are read from crates/denoc/models/puma560.toml with tomllib;
     the numbers are made exact rationals, alpha = +-90 deg gives exact 0 / +-1;
   * link frames by homogeneous transforms  A_i = Rz(q_i + theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i),
     T_i = A_1 ... A_i;
@@ -41,7 +41,7 @@ from pathlib import Path
 import sympy as sp
 
 ROOT = Path(__file__).resolve().parent.parent
-MODEL = ROOT / "models" / "puma560.toml"
+MODEL = ROOT / "crates" / "denoc" / "models" / "puma560.toml"
 REL_TOL = 1e-9
 
 

@@ -1,6 +1,6 @@
 //! Timing harness: the median time per call of each dynamics kernel on one arm, measured
 //! the way the Pinocchio harness measures its algorithms, so the numbers compare
-//! (`anchors/pinocchio/README.md`, "Timing method").
+//! (`docs/benchmarks.md`, "How it was measured").
 //!
 //! Method:
 //! * [`STATES`] = 64 random states are generated before any timing from a seeded ChaCha8

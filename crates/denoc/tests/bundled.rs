@@ -91,7 +91,7 @@ fn gim_is_symmetric_positive_definite_and_never_depends_on_q1() {
 
 // ---- the paper's Fig. 3 arm -------------------------------------------------------------
 
-/// The parameters written in models/saha2006-fig3.toml (DH frame i = distal frame of link i).
+/// The parameters written in crates/denoc/models/saha2006-fig3.toml (DH frame i = distal frame of link i).
 struct Fig3 {
     a2: f64,
     d2: f64,

@@ -1,4 +1,4 @@
-//! `design::simplify` end to end: Fig. 3 (paper-notes §4) and planar 2R.
+//! `design::simplify` end to end: Fig. 3 (docs/theory.md#the-fig-3-arm) and planar 2R.
 
 use denoc::design::{simplify, verify, DesignMode, SimplifyReport, SimplifyRequest, SimplifyTarget, Udu};
 use denoc::dynamics::{self, Workspace};
@@ -9,7 +9,7 @@ use nalgebra::DMatrix;
 const VARIATION: f64 = 1e-9;
 /// Off-diagonal over diagonal of a decoupled inertia.
 const DECOUPLED: f64 = 1e-9;
-/// Conditions of paper-notes §4 on the redesigned parameters, relative to the link's scale.
+/// Conditions of docs/theory.md#the-fig-3-arm on the redesigned parameters, relative to the link's scale.
 const CONDITION: f64 = 1e-9;
 
 fn run(name: &str, target: SimplifyTarget) -> SimplifyReport {

@@ -194,7 +194,7 @@ fn link_rules_hold_what_they_say() {
     let request = SimplifyRequest { links: vec![rule], ..SimplifyRequest::new(SimplifyTarget::CONSTANT) };
     let r = simplify(&robot, &SimplifyRequest { allow_free: true, ..request }).unwrap();
     // infeasible even with the free mode: links 2 and 3 together must become axisymmetric
-    // about axis 2 (paper-notes §4, condition 3), which needs link 2's own inertia changed
+    // about axis 2 (docs/theory.md#the-fig-3-arm, condition 3), which needs link 2's own inertia changed
     assert!(!r.feasible, "{:?}", r.changes);
     let reason = r.reason.unwrap();
     assert!(reason.contains("link 2") && reason.contains("degenerate"), "{reason}");

@@ -390,7 +390,7 @@ fn fig3_gim_with_zeros(zeros: &[&str]) -> (SymbolicModel, Vec<Vec<Poly>>) {
 #[test]
 fn fig3_with_the_paper_geometry_gives_the_corrected_closed_forms_exactly() {
     // paper geometry: mass centres of links 2, 3 on their x axes, central inertias diagonal;
-    // a1 stays general (paper-notes §2 keeps it), link 1 has diagonal inertia too
+    // a1 stays general (docs/theory.md#the-fig-3-arm keeps it), link 1 has diagonal inertia too
     let zeros = ["d2y", "d2z", "d3y", "d3z", "I1xy", "I1xz", "I1yz", "I2xy", "I2xz", "I2yz", "I3xy", "I3xz", "I3yz"];
     let (m, gim) = fig3_gim_with_zeros(&zeros);
     let v = |name| p(&m, name);

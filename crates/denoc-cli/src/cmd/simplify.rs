@@ -532,7 +532,7 @@ fn alternative_json(a: &Alternative) -> Value {
     })
 }
 
-/// The `--json` object (design.md §7 keys, then more).
+/// The `--json` object (the keys of docs/design.md, "Output").
 fn to_json(robot: &Robot, r: &SimplifyReport, output: Option<&str>) -> Value {
     let v = r.verification.as_ref();
     json!({

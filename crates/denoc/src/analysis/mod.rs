@@ -8,7 +8,7 @@
 //! Element (r, c), r ≥ c (0-based), of the GIM is `i_rc = p_rᵀ M̃_r A_rc p_c` (eq. 7). In the
 //! frame of link r, `p_r` is constant, the composite inertia `M̃_r` depends only on the joints
 //! after r (each through one congruence `Xᵀ M X`, so with degree ≤ 2) and the transported rate
-//! `A_rc p_c` only on joints c+1..=r (each through one factor, degree ≤ 1). So (paper-notes §5):
+//! `A_rc p_c` only on joints c+1..=r (each through one factor, degree ≤ 1). So (`docs/theory.md#degree-bounds`):
 //!
 //! * `i_rc` does not depend on joints 0..=c — the GIM never depends on the first joint;
 //! * it has degree ≤ 1 in joints c+1..=r and degree ≤ 2 in joints r+1..n−1 — trigonometric
@@ -239,7 +239,7 @@ pub struct Analysis {
     pub elements: Vec<ElementAnalysis>,
     /// True when every element is constant: then, and only then, the Coriolis and
     /// centrifugal terms vanish for all velocities (Christoffel identity
-    /// `Γ_ijk + Γ_jik = ∂_k M_ij`, paper-notes §1).
+    /// `Γ_ijk + Γ_jik = ∂_k M_ij`, `docs/theory.md#constant-gim-and-coriolis`).
     pub coriolis_vanishes: bool,
     /// True when the gravity vector is identically zero (the arm is statically balanced).
     pub gravity_vanishes: bool,
@@ -272,7 +272,8 @@ impl Analysis {
         self.elements.get(r * (r + 1) / 2 + c)
     }
 
-    /// Serialize as the JSON object of `denoc analyze --json` (design.md §7).
+    /// Serialize as the JSON object of `denoc analyze --json` (the fields of this struct; `row`, `col`
+    /// and `depends_on` 1-based).
     ///
     /// # Errors
     /// Never in practice (serde_json failing on a plain struct); reported as

@@ -1,9 +1,10 @@
 //! Bundled arms and seeded random chains.
 //!
-//! Every bundled model names its source, units and assumptions in `models/README.md` and in
-//! the file itself. Planar arms are built here from their DH tables; the others are model
-//! files in `models/` (denoc TOML or URDF), compiled into the library with `include_str!`
-//! and parsed on request. A bundled model's [`RobotSpec::source`] is `bundled:NAME`.
+//! Every bundled model names its source, units and assumptions in
+//! `crates/denoc/models/README.md` and in the file itself. Planar arms are built here from
+//! their DH tables; the others are model files in `crates/denoc/models/` (denoc TOML or
+//! URDF), compiled into the library with `include_str!` (so they ship inside the crate) and
+//! parsed on request. A bundled model's [`RobotSpec::source`] is `bundled:NAME`.
 
 use super::dh::{DhConvention, DhLink, DhRow, DhTable};
 use super::{toml_format, urdf, Inertial, JointSpec, Limits, LinkSpec, RobotSpec};
@@ -24,16 +25,16 @@ enum File {
     Urdf(&'static str),
 }
 
-/// The model files of `models/`, compiled in.
+/// The model files of `crates/denoc/models/`, compiled in.
 const FILES: [(&str, File); 8] = [
-    ("saha2006-fig3", File::Toml(include_str!("../../../../models/saha2006-fig3.toml"))),
-    ("saha2006-fig3-symbolic", File::Toml(include_str!("../../../../models/saha2006-fig3-symbolic.toml"))),
-    ("puma560", File::Toml(include_str!("../../../../models/puma560.toml"))),
-    ("stanford", File::Toml(include_str!("../../../../models/stanford.toml"))),
-    ("scara", File::Toml(include_str!("../../../../models/scara.toml"))),
-    ("ur5", File::Urdf(include_str!("../../../../models/ur5_robot.urdf"))),
-    ("panda", File::Urdf(include_str!("../../../../models/panda_arm.urdf"))),
-    ("iiwa", File::Urdf(include_str!("../../../../models/lbr_iiwa.urdf"))),
+    ("saha2006-fig3", File::Toml(include_str!("../../models/saha2006-fig3.toml"))),
+    ("saha2006-fig3-symbolic", File::Toml(include_str!("../../models/saha2006-fig3-symbolic.toml"))),
+    ("puma560", File::Toml(include_str!("../../models/puma560.toml"))),
+    ("stanford", File::Toml(include_str!("../../models/stanford.toml"))),
+    ("scara", File::Toml(include_str!("../../models/scara.toml"))),
+    ("ur5", File::Urdf(include_str!("../../models/ur5_robot.urdf"))),
+    ("panda", File::Urdf(include_str!("../../models/panda_arm.urdf"))),
+    ("iiwa", File::Urdf(include_str!("../../models/lbr_iiwa.urdf"))),
 ];
 
 /// Names of the bundled models.

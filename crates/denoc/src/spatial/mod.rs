@@ -1,7 +1,7 @@
 //! Spatial algebra: twists, wrenches, spatial inertias and their propagation between frames.
 //!
 //! Spatial vectors are angular first: a twist is `[ω; v]`, a wrench `[n; f]`, both at the
-//! origin of the frame they are expressed in (design.md §3).
+//! origin of the frame they are expressed in (`docs/notation.md`).
 
 mod force;
 mod inertia;

@@ -1,5 +1,5 @@
 //! Identities between independent routes on seeded random chains of 1–12 joints mixing
-//! revolute and prismatic joints (style.md: the most trusted kind of test).
+//! revolute and prismatic joints (two independent routes agreeing: the most trusted kind of test).
 
 use denoc::dynamics::{self, reference::DenocMatrices, JointPosition, Workspace};
 use denoc::model::samples::random_chain;

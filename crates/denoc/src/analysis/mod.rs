@@ -27,9 +27,8 @@
 //! Cost: one GIM evaluation per point of column 0's grid — 5^(n−1) for n revolute joints,
 //! 15 625 for a 7-joint arm — serves every column (column c's grid is a block of it), plus
 //! 3^n gravity evaluations. Arms whose grid exceeds [`AnalyzeOptions::max_grid_points`] are
-//! refused (use the symbolic route or analyse a sub-chain). A 7-joint URDF arm (Franka
-//! Panda, ~21 000 terms in all) took 67 ms in a release build on the project's 2-core machine
-//! with the other core busy, about half of it in the extremum search of the amplitudes.
+//! refused (use the symbolic route or analyse a sub-chain). Measured times:
+//! `docs/benchmarks.md`, "Analysis".
 //!
 //! # Amplitudes
 //! `max − min` over the joint space (see [`FunctionAnalysis::amplitude`]): exact for a function

@@ -94,11 +94,9 @@
 //! half the margin while it sits on that floor at the realizable point.
 //!
 //! Cost per cycle: one 4x4 symmetric eigensolve (or a Cholesky test, when the point is
-//! inside) per per-link set and two products with the N × rank basis V. Measured (release
-//! build, a busy 2-core machine) on 7-link, 70-parameter, 100-row problems: 5–16 µs per cycle;
-//! feasible ones converge in 250–2500 cycles (2–18 ms with the set-up), infeasible ones are
-//! recognized in 1000–3000 cycles (8–17 ms); the default cap of 100 000 cycles bounds a run
-//! that neither converges nor stalls to well under a second.
+//! inside) per per-link set and two products with the N × rank basis V; the default cap of
+//! 100 000 cycles bounds a run that neither converges nor stalls. Measured cycle counts and
+//! times: `docs/benchmarks.md`, "Timings quoted in the source".
 
 use super::pseudo_inertia::{project_psd, sorted_eigenvalues, LinkParameters, PseudoInertia, PARAMETER_NAMES};
 use crate::{Error, Result};

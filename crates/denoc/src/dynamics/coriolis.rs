@@ -26,12 +26,26 @@ pub struct Buffers {
 }
 
 impl Buffers {
-    /// Buffers for `n` joints.
+    /// Buffers for `n` joints. [`Workspace::new`](super::Workspace::new) builds them for the
+    /// arm, so that the Coriolis kernel allocates nothing.
     ///
     /// ```
-    /// // normally built inside `Workspace::new`; on its own it holds an n x n result matrix
-    /// let b = denoc::dynamics::coriolis::Buffers::new(3);
-    /// assert!(format!("{b:?}").contains("c: JointMatrix { n: 3,"));
+    /// use denoc::{model, dynamics::{self, Workspace}};
+    /// let robot = model::bundled("saha2006-fig3").unwrap();
+    /// let mut ws = Workspace::new(&robot); // holds coriolis::Buffers::new(3)
+    /// let (q, qd) = ([0.3, -0.2, 0.9], [0.5, -1.0, 0.7]);
+    /// let c = dynamics::coriolis(&robot, &mut ws, &q, &qd).unwrap().clone();
+    /// // İ = C + Cᵀ, with İ by a central difference of the GIM along θ̇
+    /// let h = 1e-6;
+    /// let at = |s: f64| -> Vec<f64> { q.iter().zip(qd).map(|(a, b)| a + s * b).collect() };
+    /// let plus = dynamics::gim(&robot, &mut ws, &at(h)).unwrap().clone();
+    /// let minus = dynamics::gim(&robot, &mut ws, &at(-h)).unwrap().clone();
+    /// for i in 0..3 {
+    ///     for j in 0..3 {
+    ///         let i_dot = (plus.get(i, j) - minus.get(i, j)) / (2.0 * h);
+    ///         assert!((i_dot - c.get(i, j) - c.get(j, i)).abs() < 1e-7);
+    ///     }
+    /// }
     /// ```
     pub fn new(n: usize) -> Self {
         Buffers {

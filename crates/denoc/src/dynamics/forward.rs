@@ -35,12 +35,18 @@ pub struct Buffers {
 }
 
 impl Buffers {
-    /// Buffers for `n` joints.
+    /// Buffers for `n` joints. [`Workspace::new`](super::Workspace::new) builds them for the
+    /// arm, so that forward dynamics allocates nothing.
     ///
     /// ```
-    /// // normally built inside `Workspace::new`; on its own it holds n x n LDLᵀ factors
-    /// let b = denoc::dynamics::forward::Buffers::new(3);
-    /// assert!(format!("{b:?}").contains("ldl: JointMatrix { n: 3,"));
+    /// use denoc::{model, dynamics::{self, Workspace}};
+    /// let robot = model::bundled("puma560").unwrap();
+    /// let mut ws = Workspace::new(&robot); // holds forward::Buffers::new(6)
+    /// let q = [0.1, -0.5, 0.3, 0.0, 0.4, 0.2];
+    /// let g = dynamics::gravity(&robot, &mut ws, &q).unwrap().to_vec();
+    /// // the torques that hold the arm still leave it at rest
+    /// let qdd = dynamics::forward_dynamics(&robot, &mut ws, &q, &[0.0; 6], &g).unwrap();
+    /// assert!(qdd.iter().all(|a| a.abs() < 1e-9));
     /// ```
     pub fn new(n: usize) -> Self {
         Buffers {

@@ -9,16 +9,23 @@ use crate::{Result, Robot, Scalar};
 ///
 /// ```text
 /// t_i = A_{i,i−1} t_{i−1} + p_i θ̇_i                        (eq. 4, base to tip)
-/// ṫ_i = A_{i,i−1} ṫ_{i−1} + p_i θ̈_i + t_i × p_i θ̇_i        (ṫ_0 = −g: gravity as base acceleration)
+/// ṫ_i = A_{i,i−1} ṫ_{i−1} + p_i θ̈_i + t_i × p_i θ̇_i        (ṫ_0 = [0; −g]: gravity as base acceleration)
 /// w_i = M_i ṫ_i + t_i ×* M_i t_i                             (uncoupled Newton–Euler)
 /// w̃_i = w_i + A_{i+1,i}ᵀ w̃_{i+1},  τ_i = p_iᵀ w̃_i           (tip to base, τ = T_dᵀ T_lᵀ w)
 /// ```
-/// Saha 1999 (DeNOC inverse dynamics); the transpose products of eq. (2a).
+/// Saha 1999 (DeNOC inverse dynamics); the transpose products of eq. (2a). ṫ_i is the
+/// spatial acceleration, which is why the velocity term is `t_i ×* M_i t_i`
+/// (`docs/theory.md#inverse-dynamics`).
 ///
-/// | paper | code | frame |
-/// |---|---|---|
-/// | t_i, ṫ_i | `ws.v[i]`, `ws.a[i]` | link i at O_i |
-/// | w̃_i | `ws.f[i]` | link i at O_i |
+/// What the workspace holds afterwards (all in link i's frame, at O_i):
+///
+/// | quantity | buffer |
+/// |---|---|
+/// | t_i, the twist of link i | `ws.v[i]` |
+/// | ṫ_i, including the base's −g | `ws.a[i]` |
+/// | w_i, the wrench of link i alone (its weight included), not the transmitted w̃_i | `ws.f[i]` |
+/// | w̃_i, the wrench joint i transmits (links i..n) | not stored (a local) |
+/// | τ_i | `ws.tau[i]`, returned |
 ///
 /// Cost O(n). Units: N·m for revolute joints, N for prismatic ones.
 ///

@@ -37,9 +37,9 @@ pub struct Workspace<S = f64> {
     pub(crate) world: Vec<TwistPropagation<S>>,
     /// Twists t_i (frame i).
     pub(crate) v: Vec<Twist<S>>,
-    /// Twist rates ṫ_i (frame i).
+    /// Spatial accelerations ṫ_i (frame i), with the base's −g when gravity is included.
     pub(crate) a: Vec<Twist<S>>,
-    /// Wrenches (frame i).
+    /// Wrenches w_i of each link alone (frame i), not the transmitted w̃_i.
     pub(crate) f: Vec<Wrench<S>>,
     /// Composite inertias M̃_i (frame i).
     pub(crate) composite: Vec<SpatialInertia<S>>,

@@ -18,9 +18,24 @@ use std::fmt;
 /// sum of the absolute values of its contributions. 1e-12 leaves room for the rounding
 /// error of some 10⁴ floating-point operations (unit round-off 1.1e-16).
 ///
+/// The bundled Fig. 3 arm is exact (short decimals, right angles), so its zero tests are
+/// exact; the Panda's URDF places joints at ±30° and its hand at −45°, whose cosines are
+/// inexact in floating point, so zero tests on its symbolic GIM go through this tolerance:
+///
 /// ```
-/// use denoc::symbolic::INEXACT_RELATIVE_TOLERANCE;
-/// assert!(INEXACT_RELATIVE_TOLERANCE < 1e-9);
+/// use denoc::{dynamics::{self, JointPosition, Workspace}, model, symbolic::{Atom, Poly}, Scalar};
+/// let symbolic_gim = |name: &str, dof: usize, i: usize, j: usize| {
+///     let robot = model::bundled(name).unwrap().map(|x| Poly::from_f64(*x));
+///     let q: Vec<_> = (0..dof)
+///         .map(|k| JointPosition::Angle { cos: Poly::atom(Atom::Cos(k)), sin: Poly::atom(Atom::Sin(k)) })
+///         .collect();
+///     dynamics::gim_at(&robot, &mut Workspace::new(&robot), &q).unwrap().at(i, j).clone()
+/// };
+/// assert!(symbolic_gim("saha2006-fig3", 3, 2, 2).is_exact());
+/// assert!(!symbolic_gim("panda", 7, 6, 6).is_exact());
+/// // cos² + sin² − 1 of the Panda's 30° is zero within the tolerance
+/// let (c, s) = (Poly::from_f64(30f64.to_radians().cos()), Poly::from_f64(30f64.to_radians().sin()));
+/// assert!((&c * &c + &s * &s - Poly::one()).is_zero());
 /// ```
 pub const INEXACT_RELATIVE_TOLERANCE: f64 = 1e-12;
 

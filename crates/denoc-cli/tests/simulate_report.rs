@@ -290,7 +290,7 @@ fn headless_chromium_renders_the_report_to_a_picture_that_is_not_blank() {
     let shot = dir.path().join("shot.png");
     let profile = dir.path().join("profile");
     let mut command = Command::new(&browser);
-    if std::env::var_os("HOME").map_or(true, |h| h.is_empty()) {
+    if std::env::var_os("HOME").is_none_or(|h| h.is_empty()) {
         command.env("HOME", dir.path()); // chromium wants a home for its caches
     }
     let mut child = command

@@ -170,7 +170,7 @@ fn complete_orthonormal(u: &mut DMatrix<f64>, valid: &mut [bool]) {
                     e -= u.column(j) * d;
                 }
             }
-            if best.as_ref().map_or(true, |b| e.norm() > b.norm()) {
+            if best.as_ref().is_none_or(|b| e.norm() > b.norm()) {
                 best = Some(e);
             }
         }

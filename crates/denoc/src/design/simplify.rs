@@ -574,7 +574,7 @@ pub fn simplify(robot: &Robot, request: &SimplifyRequest) -> Result<SimplifyRepo
     let rows = target_rows(&work, request.target, &scope)?;
     let (rule_a, rule_b) = rule_rows(&work, &request.links)?;
     let a = stack(&[&rows, &rule_a]);
-    let b = DVector::from_iterator(a.nrows(), std::iter::repeat(0.0).take(rows.nrows()).chain(rule_b.iter().copied()));
+    let b = DVector::from_iterator(a.nrows(), std::iter::repeat_n(0.0, rows.nrows()).chain(rule_b.iter().copied()));
     let parallel_axes: Vec<(usize, usize)> =
         parallel_axis_pairs(&work, request.seed)?.into_iter().filter(|&(i, j)| scope.pairs.contains(&(j, i))).collect();
     let length = arm_length_scale(&work);

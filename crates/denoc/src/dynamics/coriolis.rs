@@ -61,7 +61,7 @@ impl Buffers {
 }
 
 /// The Coriolis matrix C(θ, θ̇) in Christoffel form: `C_ij = Σ_k Γ_ijk θ̇_k`,
-/// `Γ_ijk = ½(∂_k I_ij + ∂_j I_ik − ∂_i I_jk)` with I the GIM.
+/// `Γ_ijk = ½(∂_k I_ij + ∂_j I_ik − ∂_i I_jk)` with I the GIM (`docs/theory.md#the-coriolis-matrix`).
 ///
 /// It is the unique C with `C θ̇` = Coriolis and centrifugal forces, `İ = C + Cᵀ` and
 /// `Γ_ijk = Γ_ikj`; it equals Pinocchio's `computeCoriolisMatrix`. Computed analytically,

@@ -12,7 +12,7 @@ use crate::{Result, Robot, Scalar};
 /// M̃_i = M_i + A_{i+1,i}ᵀ M̃_{i+1} A_{i+1,i}     (eq. 8, backwards from the tip)
 /// i_ij = p_iᵀ M̃_i A_ij p_j,  i ≥ j              (eq. 7)
 /// ```
-/// Saha, Shirinzadeh & Alici 2006, eqs. (7)–(10).
+/// Saha, Shirinzadeh & Alici 2006, eqs. (7)–(10); derivation in `docs/theory.md#the-gim`.
 ///
 /// | paper | code | type | frame |
 /// |---|---|---|---|

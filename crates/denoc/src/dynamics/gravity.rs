@@ -13,7 +13,7 @@ use crate::{Result, Robot, Scalar};
 /// g_i = −p_iᵀ [δ̃_i × g⁽ⁱ⁾; m̃_i g⁽ⁱ⁾]
 /// ```
 /// Only the composite masses and first moments of eq. (11b) enter: no inertia tensors, no
-/// velocities. Cost O(n). Equal to `inverse_dynamics(q, 0, 0)`.
+/// velocities (`docs/theory.md#gravity`). Cost O(n). Equal to `inverse_dynamics(q, 0, 0)`.
 ///
 /// # Errors
 /// [`crate::Error::DimensionMismatch`] or [`crate::Error::NonFinite`] for a bad `q`.

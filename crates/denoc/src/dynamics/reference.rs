@@ -1,5 +1,5 @@
 //! The explicit DeNOC matrices of Saha's formulation, as dense matrices: a test oracle and a
-//! teaching aid, never a fast path.
+//! teaching aid, never a fast path. The derivation is in `docs/theory.md#denoc`.
 //!
 //! With every quantity in the base frame and twists `t_i = [ω_i; v_i]` at the link origins
 //! O_i (on joint axis i), the generalized twist `t = [t_1; …; t_n]` is

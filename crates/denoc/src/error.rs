@@ -171,6 +171,15 @@ pub enum Error {
         /// What went wrong and what would fix it.
         message: String,
     },
+    /// A simulation stopped before the end of its run, with a cause a program can match (the
+    /// simulator reports this, not [`Error::Simulation`], whose cause is text).
+    #[error("simulation stopped at t = {time} s: {cause}")]
+    SimulationStopped {
+        /// Simulated time (s) at which it stopped.
+        time: f64,
+        /// Why it stopped.
+        cause: crate::simulate::StopCause,
+    },
 }
 
 /// Shorthand for results carrying [`Error`].

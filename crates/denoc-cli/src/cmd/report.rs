@@ -2,8 +2,9 @@
 
 use crate::MODEL_HELP;
 use anyhow::bail;
-use denoc::report::{render, Bandwidth, ControllerKind, ReportOptions};
-use denoc::Robot;
+use denoc::report::{render, ReportOptions};
+use denoc::simulate::{setting, Bandwidth, ControllerKind};
+use denoc::{Error, Robot};
 use std::path::{Path, PathBuf};
 
 /// The shared-gain controller of the report's tracking comparison.
@@ -64,6 +65,20 @@ fn check_extension(path: &Path) -> anyhow::Result<()> {
     }
 }
 
+/// A library error in the words of this command: the bandwidth settings named by their flags
+/// (the report's other settings are not options of the command, so their errors stay as the
+/// library words them).
+fn in_flags(mut e: Error) -> anyhow::Error {
+    if let Error::InvalidOption { what, .. } = &mut e {
+        match what.as_str() {
+            setting::OMEGA => *what = "--omega".into(),
+            setting::ZETA => *what = "--zeta".into(),
+            _ => {}
+        }
+    }
+    e.into()
+}
+
 /// Run `report`: compute, render, write atomically, say what was written.
 ///
 /// # Errors
@@ -79,7 +94,7 @@ pub fn run(first: &Robot, other: Option<&Robot>, args: &ReportArgs) -> anyhow::R
         },
         ..ReportOptions::default()
     };
-    let html = render(first, other, &options)?;
+    let html = render(first, other, &options).map_err(in_flags)?;
     crate::cmd::convert::write_atomically(&args.out, html.as_bytes())?;
     println!(
         "wrote {} ({} plots, {} KiB)",

@@ -3,9 +3,9 @@
 use crate::format::{joints, num, Align, Table};
 use crate::{joint_vector, JointVector, MODEL_HELP};
 use anyhow::bail;
-use denoc::report::{self, Bandwidth, ControllerKind, Outcome, Scenario, TrajectoryKind};
-use denoc::simulate::{Event, IntegrationStats, Method, Tolerances, DEMO_DURATION};
-use denoc::Robot;
+use denoc::simulate::{self, setting, Bandwidth, ControllerKind, Outcome, Scenario, StopCause, TrajectoryKind};
+use denoc::simulate::{EnergyDrift, Event, IntegrationStats, Method, Tolerances, DEMO_DURATION};
+use denoc::{Error, Robot};
 use serde::Serialize;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -22,6 +22,8 @@ pub enum ControllerArg {
     PdGravity,
     /// Computed torque on the arm's own model
     ComputedTorque,
+    /// No control: zero torque, free motion under gravity from --from (at rest); prints the energy drift
+    None,
 }
 
 impl From<ControllerArg> for ControllerKind {
@@ -31,6 +33,7 @@ impl From<ControllerArg> for ControllerKind {
             ControllerArg::Pid => ControllerKind::Pid,
             ControllerArg::PdGravity => ControllerKind::PdGravity,
             ControllerArg::ComputedTorque => ControllerKind::ComputedTorque,
+            ControllerArg::None => ControllerKind::Free,
         }
     }
 }
@@ -76,13 +79,13 @@ pub struct SimulateArgs {
     /// Reference trajectory
     #[arg(long, value_enum, default_value_t = TrajectoryArg::Demo)]
     trajectory: TrajectoryArg,
-    /// Start of a quintic or trapezoidal move (default: the demo's start)
+    /// Start of a quintic or trapezoidal move, or of free motion (default: the demo's start)
     #[arg(long, value_name = "Q", value_parser = joint_vector, allow_hyphen_values = true)]
     from: Option<JointVector>,
     /// Goal of a quintic or trapezoidal move (default: the demo's goal)
     #[arg(long, value_name = "Q", value_parser = joint_vector, allow_hyphen_values = true)]
     to: Option<JointVector>,
-    /// Duration of a quintic or trapezoidal move (s)
+    /// Duration of a quintic or trapezoidal move (s); with --controller none, of the hold at --from
     #[arg(long, value_name = "T", default_value_t = DEMO_DURATION, value_parser = positive, allow_negative_numbers = true)]
     move_time: f64,
     /// Simulated time (s) [default: the move's duration + 0.5 s]
@@ -242,7 +245,8 @@ struct EventJson {
 struct Summary<'a> {
     model: &'a str,
     controller: &'a str,
-    trajectory: TrajectoryKind,
+    /// `null` for free motion (`--controller none`).
+    trajectory: Option<TrajectoryKind>,
     dof: usize,
     joints: &'a [String],
     duration: f64,
@@ -252,6 +256,8 @@ struct Summary<'a> {
     peak_torque: &'a [f64],
     rms_torque: &'a [f64],
     coupling_share: &'a [f64],
+    /// Free motion only (`null` under control): E = T + V over the run.
+    energy_drift: Option<EnergyDrift>,
     events: Vec<EventJson>,
     stats: IntegrationStats,
     output: Option<String>,
@@ -265,6 +271,63 @@ fn events(run: &denoc::simulate::Trajectory) -> Vec<EventJson> {
         .collect()
 }
 
+/// The flag of a setting the library names ([`denoc::simulate::setting`]).
+fn flag(what: &str) -> Option<&'static str> {
+    Some(match what {
+        setting::DURATION => "--duration",
+        setting::OUTPUT_STEP => "--output-step",
+        setting::RK4_STEP => "--step",
+        setting::RELATIVE_TOLERANCE => "--rtol",
+        setting::ABSOLUTE_TOLERANCE => "--atol",
+        setting::OMEGA => "--omega",
+        setting::ZETA => "--zeta",
+        setting::MOVE_TIME => "--move-time",
+        setting::START => "--from",
+        setting::GOAL => "--to",
+        _ => return None,
+    })
+}
+
+/// A library error in the words of this command: settings named by their flags, conflicts
+/// and limits with the flags that resolve them.
+fn in_flags(mut e: Error, args: &SimulateArgs) -> anyhow::Error {
+    match &mut e {
+        Error::InvalidOption { what, .. } | Error::DimensionMismatch { what, .. } | Error::NonFinite { what, .. } => {
+            if let Some(f) = flag(what) {
+                *what = f.to_string();
+            }
+        }
+        Error::TooLarge { unit, hint, .. } => {
+            *hint = match *unit {
+                "steps" => Some("give a longer --step, or --integrator dopri5".into()),
+                "bytes" => Some("give a larger --output-step or a shorter --duration".into()),
+                _ => hint.take(),
+            };
+        }
+        Error::Conflict { .. } => {
+            let free = args.controller == ControllerArg::None;
+            let message = if free && args.to.is_some() {
+                "--to with --controller none: an arm without control goes where gravity takes it; give only --from"
+                    .to_string()
+            } else if free && args.trajectory != TrajectoryArg::Demo {
+                "--trajectory with --controller none: an arm without control follows no trajectory".to_string()
+            } else if args.trajectory == TrajectoryArg::Demo && (args.from.is_some() || args.to.is_some()) {
+                "--from/--to with --trajectory demo: the demo move has its own start and goal; give --trajectory quintic or trapezoidal".to_string()
+            } else {
+                e.to_string()
+            };
+            return anyhow::anyhow!(message);
+        }
+        Error::SimulationStopped { cause: StopCause::StepBudget { .. } | StopCause::StepUnderflow { .. }, .. } => {
+            return anyhow::anyhow!(
+                "{e}; looser --rtol/--atol take fewer steps, or --integrator rk4 with a --step takes a fixed number"
+            );
+        }
+        _ => {}
+    }
+    e.into()
+}
+
 /// Run `simulate`: integrate, write `--out` atomically, print the metrics.
 ///
 /// # Errors
@@ -275,13 +338,14 @@ pub fn run(robot: &Robot, args: &SimulateArgs) -> anyhow::Result<()> {
     let duration = match scenario.duration {
         Some(d) => d,
         None => {
-            denoc::simulate::ReferenceTrajectory::duration(&report::reference(robot, &scenario)?) + report::SETTLE_TIME
+            let reference = simulate::reference(robot, &scenario).map_err(|e| in_flags(e, args))?;
+            simulate::ReferenceTrajectory::duration(&reference) + simulate::SETTLE_TIME
         }
     };
     let mut progress = Progress::new(duration);
-    let outcome = report::run(robot, robot, &scenario, &mut |t| progress.at(t));
+    let outcome = simulate::run(robot, robot, &scenario, &mut |t| progress.at(t));
     progress.finish();
-    let outcome = outcome?;
+    let outcome = outcome.map_err(|e| in_flags(e, args))?;
     let run = &outcome.trajectory;
     if let (Some(path), Some(format)) = (args.out.as_deref(), format) {
         let bytes = match format {
@@ -299,7 +363,7 @@ pub fn run(robot: &Robot, args: &SimulateArgs) -> anyhow::Result<()> {
         let summary = Summary {
             model: robot.name(),
             controller: &run.controller,
-            trajectory: scenario.trajectory,
+            trajectory: (scenario.controller != ControllerKind::Free).then_some(scenario.trajectory),
             dof: robot.dof(),
             joints: &run.joint_names,
             duration,
@@ -309,6 +373,7 @@ pub fn run(robot: &Robot, args: &SimulateArgs) -> anyhow::Result<()> {
             peak_torque: &m.peak_torque,
             rms_torque: &m.rms_torque,
             coupling_share: &outcome.coupling_share,
+            energy_drift: outcome.energy_drift,
             events: events(run),
             stats: run.stats,
             output: args.out.as_ref().map(|p| p.display().to_string()),
@@ -323,22 +388,71 @@ pub fn run(robot: &Robot, args: &SimulateArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The metrics as text: a header line, one table row per joint, the limit events and the
-/// integrator's work.
+/// The metrics as text: a header line, one table row per joint (the energy for free motion),
+/// the limit events and the integrator's work.
 fn render(robot: &Robot, scenario: &Scenario, outcome: &Outcome) -> String {
     let run = &outcome.trajectory;
-    let m = &outcome.metrics;
     let t_end = run.time.last().copied().unwrap_or(0.0);
+    let motion = match scenario.controller {
+        ControllerKind::Free => "free motion (zero torque)".to_string(),
+        _ => format!("controller {}, trajectory {}", run.controller, scenario.trajectory.name()),
+    };
     let mut out = format!(
-        "{} ({}): {}, controller {}, trajectory {}, {} s simulated, {} samples\n\n",
+        "{} ({}): {}, {motion}, {} s simulated, {} samples\n\n",
         robot.name(),
         robot.source(),
         joints(robot.dof()),
-        run.controller,
-        scenario.trajectory.name(),
         num(t_end),
         run.len()
     );
+    match outcome.energy_drift {
+        Some(drift) => out.push_str(&free_motion(outcome, &drift)),
+        None => out.push_str(&tracking(outcome)),
+    }
+    if run.events.is_empty() {
+        out.push_str("\nNo joint-limit or torque-saturation event.\n");
+    } else {
+        out.push_str("\nEvents (first crossing of each limit)\n");
+        for e in &run.events {
+            out.push_str(&format!("  {}\n", e.describe(&run.joint_names)));
+        }
+    }
+    let s = run.stats;
+    out.push_str(&format!(
+        "\nIntegrator: {} accepted steps, {} rejected, {} evaluations\n",
+        s.steps, s.rejected, s.evaluations
+    ));
+    out
+}
+
+/// The displacement from the start per joint and the energy drift of free motion.
+fn free_motion(outcome: &Outcome, drift: &EnergyDrift) -> String {
+    let (run, m) = (&outcome.trajectory, &outcome.metrics);
+    let mut t = Table::new(&[
+        ("#", Align::Right),
+        ("joint", Align::Left),
+        ("RMS displacement", Align::Right),
+        ("peak displacement", Align::Right),
+    ]);
+    for (j, name) in run.joint_names.iter().enumerate() {
+        t.row(vec![(j + 1).to_string(), name.clone(), num(m.rms_error[j]), num(m.peak_error[j])]);
+    }
+    let mut out = String::from("Displacement from the start (rad or m)\n");
+    out.push_str(&t.render());
+    out.push_str(&format!(
+        "\nEnergy E = T + V (J): E(0) = {}, peak kinetic energy {}, max |E - E(0)| = {}\n\
+         Energy drift max |E - E(0)| / peak kinetic energy: {} (integration error; 0 for exact free motion)\n",
+        num(drift.initial),
+        num(drift.peak_kinetic),
+        num(drift.max_abs),
+        num(drift.relative)
+    ));
+    out
+}
+
+/// The tracking table of a controlled run.
+fn tracking(outcome: &Outcome) -> String {
+    let (run, m) = (&outcome.trajectory, &outcome.metrics);
     let mut t = Table::new(&[
         ("#", Align::Right),
         ("joint", Align::Left),
@@ -359,20 +473,7 @@ fn render(robot: &Robot, scenario: &Scenario, outcome: &Outcome) -> String {
             format!("{:.1} %", 100.0 * outcome.coupling_share[j]),
         ]);
     }
-    out.push_str("Tracking (error e = q_ref - q in rad or m, torque in N·m or N)\n");
+    let mut out = String::from("Tracking (error e = q_ref - q in rad or m, torque in N·m or N)\n");
     out.push_str(&t.render());
-    if run.events.is_empty() {
-        out.push_str("\nNo joint-limit or torque-saturation event.\n");
-    } else {
-        out.push_str("\nEvents (first crossing of each limit)\n");
-        for e in &run.events {
-            out.push_str(&format!("  {}\n", e.describe(&run.joint_names)));
-        }
-    }
-    let s = run.stats;
-    out.push_str(&format!(
-        "\nIntegrator: {} accepted steps, {} rejected, {} evaluations\n",
-        s.steps, s.rejected, s.evaluations
-    ));
     out
 }

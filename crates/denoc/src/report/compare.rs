@@ -1,8 +1,10 @@
 //! The comparison of two arms with the same kinematics: what changed per link, and the same
 //! move tracked by both under the same independent-joint gains and under computed torque.
 
-use super::scenario::{run, Bandwidth, ControllerKind, Outcome, Scenario, TrajectoryKind, GAIN_SAMPLES, GAIN_SEED};
-use crate::simulate::{demo, mean_gim_diagonal, PdGains, DEMO_DURATION};
+use crate::simulate::{
+    demo, mean_gim_diagonal, run, Bandwidth, ControllerKind, Outcome, PdGains, Scenario, TrajectoryKind, DEMO_DURATION,
+    GAIN_SAMPLES, GAIN_SEED,
+};
 use crate::{Error, Result, Robot};
 
 /// Relative difference below which a link parameter counts as unchanged.
@@ -11,7 +13,7 @@ pub const CHANGE_RTOL: f64 = 1e-9;
 /// Refuse a comparison of arms that do not have the same joints (number and kinds).
 ///
 /// # Errors
-/// [`Error::Unsupported`] naming both models and the first difference.
+/// [`Error::Conflict`] naming both models and the first difference.
 ///
 /// ```
 /// let fig3 = denoc::model::bundled("saha2006-fig3").unwrap();
@@ -22,20 +24,22 @@ pub const CHANGE_RTOL: f64 = 1e-9;
 pub fn check_comparable(first: &Robot, other: &Robot) -> Result<()> {
     let (a, b) = (first.source(), other.source());
     if first.dof() != other.dof() {
-        return Err(Error::Unsupported(format!(
-            "cannot compare {a} ({} joints) with {b} ({} joints): a comparison needs the same joints",
-            first.dof(),
-            other.dof()
-        )));
+        return Err(Error::Conflict {
+            what: format!("{a} ({} joints) and {b} ({} joints)", first.dof(), other.dof()),
+            reason: "a comparison needs arms with the same joints".into(),
+        });
     }
     for (i, (ja, jb)) in first.joints().iter().zip(other.joints()).enumerate() {
         if ja.kind != jb.kind {
-            return Err(Error::Unsupported(format!(
-                "cannot compare {a} with {b}: joint {} is {:?} in one and {:?} in the other",
-                i + 1,
-                ja.kind,
-                jb.kind
-            )));
+            return Err(Error::Conflict {
+                what: format!("{a} and {b}"),
+                reason: format!(
+                    "joint {} is {:?} in one and {:?} in the other; a comparison needs the same joints",
+                    i + 1,
+                    ja.kind,
+                    jb.kind
+                ),
+            });
         }
     }
     Ok(())
@@ -136,11 +140,13 @@ pub struct TrackingComparison {
 /// of the first arm's mean GIM diagonal for all, and under computed torque.
 ///
 /// # Errors
-/// [`Error::Unsupported`] for no arm, a model-based `controller` other than PD + gravity, or
+/// [`Error::InvalidOption`] for no arm, [`Error::Conflict`] for a `controller` that is not an
+/// independent-joint law (PD, PID, PD + gravity), or
 /// arms that are not comparable; the simulation errors.
 ///
 /// ```
-/// use denoc::report::{compare_tracking, Bandwidth, ControllerKind};
+/// use denoc::report::compare_tracking;
+/// use denoc::simulate::{Bandwidth, ControllerKind};
 /// let fig3 = denoc::model::bundled("saha2006-fig3").unwrap();
 /// let c = compare_tracking(&[&fig3], ControllerKind::PdGravity, Bandwidth::default()).unwrap();
 /// assert!(c.arms[0].computed_torque.metrics.peak_error.iter().all(|e| *e < 1e-6));
@@ -151,12 +157,16 @@ pub fn compare_tracking(
     controller: ControllerKind,
     bandwidth: Bandwidth,
 ) -> Result<TrackingComparison> {
-    let first = *arms.first().ok_or_else(|| Error::Unsupported("a tracking comparison needs an arm".into()))?;
-    if !matches!(controller, ControllerKind::Pd | ControllerKind::PdGravity | ControllerKind::Pid) {
-        return Err(Error::Unsupported(format!(
-            "the shared-gain comparison needs an independent-joint controller (pd, pid, pd-gravity), not {}",
-            controller.name()
-        )));
+    let first = *arms.first().ok_or_else(|| Error::InvalidOption {
+        what: "arms of a tracking comparison".into(),
+        value: "0".into(),
+        reason: "at least one arm is needed".into(),
+    })?;
+    if !controller.is_independent_joint() {
+        return Err(Error::Conflict {
+            what: format!("the {} controller in a shared-gain comparison", controller.name()),
+            reason: "the arms share the gains of an independent-joint law (pd, pid, pd-gravity)".into(),
+        });
     }
     for other in &arms[1..] {
         check_comparable(first, other)?;
@@ -218,7 +228,7 @@ mod tests {
         let demo = demo(&original).unwrap();
         assert_eq!(run.q_ref.row(0), demo.start());
         assert_eq!(run.q_ref.last().unwrap(), demo.goal());
-        assert!((run.time.last().unwrap() - demo.duration() - crate::report::SETTLE_TIME).abs() < 1e-12);
+        assert!((run.time.last().unwrap() - demo.duration() - crate::simulate::SETTLE_TIME).abs() < 1e-12);
     }
 
     #[test]
@@ -228,12 +238,15 @@ mod tests {
         let changed: Vec<bool> = link_changes(&original, &constant).unwrap().iter().map(LinkChange::changed).collect();
         assert_eq!(changed, [false, true, true]);
         let puma = crate::model::bundled("puma560").unwrap();
-        assert!(link_changes(&original, &puma).unwrap_err().to_string().contains("3 joints"));
+        let conflict = |r: Result<()>| matches!(r, Err(Error::Conflict { .. }));
+        assert!(matches!(link_changes(&original, &puma), Err(Error::Conflict { ref what, .. }) if what.contains("3 joints")));
         let scara = crate::model::bundled("scara").unwrap();
         let stanford = crate::model::bundled("stanford").unwrap();
-        assert!(check_comparable(&scara, &crate::model::bundled("planar-3r").unwrap()).is_err());
-        assert!(check_comparable(&stanford, &crate::model::bundled("puma560").unwrap()).is_err()); // joint 3 kind
-        assert!(compare_tracking(&[], ControllerKind::Pd, Bandwidth::default()).is_err());
-        assert!(compare_tracking(&[&original], ControllerKind::ComputedTorque, Bandwidth::default()).is_err());
+        assert!(conflict(check_comparable(&scara, &crate::model::bundled("planar-3r").unwrap())));
+        assert!(conflict(check_comparable(&stanford, &crate::model::bundled("puma560").unwrap()))); // joint 3 kind
+        assert!(matches!(compare_tracking(&[], ControllerKind::Pd, Bandwidth::default()), Err(Error::InvalidOption { .. })));
+        for law in [ControllerKind::ComputedTorque, ControllerKind::Free] {
+            assert!(matches!(compare_tracking(&[&original], law, Bandwidth::default()), Err(Error::Conflict { .. })));
+        }
     }
 }

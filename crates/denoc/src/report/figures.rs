@@ -55,6 +55,7 @@ pub fn law_name(kind: super::ControllerKind) -> &'static str {
         super::ControllerKind::Pid => "PID",
         super::ControllerKind::PdGravity => "PD + gravity",
         super::ControllerKind::ComputedTorque => "computed torque",
+        super::ControllerKind::Free => "no control",
     }
 }
 

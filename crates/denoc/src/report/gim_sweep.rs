@@ -72,8 +72,8 @@ pub struct ElementSweep {
 /// Cost: (n−1)·`points` GIM evaluations (one sweep of joint k serves every element).
 ///
 /// # Errors
-/// As [`crate::dynamics::gim`] for a bad `nominal`; [`Error::Unsupported`] for fewer than
-/// 2 points.
+/// As [`crate::dynamics::gim`] for a bad `nominal`; [`Error::InvalidOption`] for fewer than
+/// 2 points, [`Error::TooLarge`] for more than [`super::MAX_SWEEP_POINTS`].
 ///
 /// ```
 /// let robot = denoc::model::bundled("saha2006-fig3").unwrap();
@@ -87,7 +87,20 @@ pub fn sweep_gim(robot: &Robot, nominal: &[f64], points: usize) -> Result<Vec<El
     let n = robot.dof();
     dynamics::check_vector(robot, "nominal configuration", nominal)?;
     if points < 2 {
-        return Err(Error::Unsupported(format!("a GIM sweep needs at least 2 points, got {points}")));
+        return Err(Error::InvalidOption {
+            what: "points per GIM sweep".into(),
+            value: points.to_string(),
+            reason: "at least 2 are needed".into(),
+        });
+    }
+    if points > super::MAX_SWEEP_POINTS {
+        return Err(Error::TooLarge {
+            what: "points per GIM sweep".into(),
+            size: points as u64,
+            limit: super::MAX_SWEEP_POINTS as u64,
+            unit: "points",
+            hint: None,
+        });
     }
     let mut ws = Workspace::new(robot);
     // values[k][p] = GIM (row-major) with joint k at its p-th position
@@ -146,7 +159,8 @@ impl ElementRange {
 /// over `samples` configurations drawn by [`sample_configurations`] (no margin) with `seed`.
 ///
 /// # Errors
-/// [`Error::Unsupported`] for zero samples.
+/// [`Error::InvalidOption`] for zero samples, [`Error::TooLarge`] for more than
+/// [`super::MAX_RANGE_SAMPLES`].
 ///
 /// ```
 /// let robot = denoc::model::bundled("planar-2r").unwrap();
@@ -156,7 +170,20 @@ impl ElementRange {
 /// ```
 pub fn sampled_ranges(robot: &Robot, samples: usize, seed: u64) -> Result<Vec<ElementRange>> {
     if samples == 0 {
-        return Err(Error::Unsupported("the sampled GIM ranges need at least one configuration".into()));
+        return Err(Error::InvalidOption {
+            what: "configurations of the GIM ranges".into(),
+            value: "0".into(),
+            reason: "at least 1 is needed".into(),
+        });
+    }
+    if samples > super::MAX_RANGE_SAMPLES {
+        return Err(Error::TooLarge {
+            what: "configurations of the GIM ranges".into(),
+            size: samples as u64,
+            limit: super::MAX_RANGE_SAMPLES as u64,
+            unit: "configurations",
+            hint: None,
+        });
     }
     let n = robot.dof();
     let mut ranges: Vec<ElementRange> = (0..n)

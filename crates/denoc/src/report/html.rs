@@ -2,8 +2,10 @@
 //! external resources.
 
 use super::figures::{self, element_name, element_unit, law_name, position_unit};
-use super::plots::{escape, svg, LineChart, CHART_SIZE};
-use super::{Outcome, ReportData};
+use super::plots::{svg, LineChart, CHART_SIZE};
+use super::ReportData;
+use crate::simulate::Outcome;
+use crate::text::{significant, xml_escape, NumberStyle};
 use crate::Result;
 use std::fmt::Write;
 
@@ -14,38 +16,9 @@ th{background:#f0f4f8}td.n{text-align:right;font-variant-numeric:tabular-nums}\
 .changed{background:#fff4d6}.figs{display:flex;flex-wrap:wrap;gap:8px}\
 figure{margin:0;border:1px solid #e4e4e4}p.note{color:#555;font-size:13px;max-width:900px}";
 
-/// A number for the page: 4 significant digits, trailing zeros dropped, exponent form outside
-/// [1e-3, 1e5).
+/// A number for the page ([`NumberStyle::PAGE`]: 4 significant digits).
 fn num(x: f64) -> String {
-    if !x.is_finite() {
-        return format!("{x}");
-    }
-    if let Some(s) = fixed_point(x) {
-        return s;
-    }
-    let s = format!("{x:.3e}");
-    match s.split_once('e') {
-        Some((mantissa, exp)) if mantissa.contains('.') => {
-            format!("{}e{exp}", mantissa.trim_end_matches('0').trim_end_matches('.'))
-        }
-        _ => s,
-    }
-}
-
-/// 0, or a number of magnitude in [1e-3, 1e5) with 4 significant digits and no trailing
-/// zeros; `None` for the others (their callers choose the exponent form). Shared by the page's
-/// tables ([`num`]) and the plots' axis ticks.
-pub(super) fn fixed_point(x: f64) -> Option<String> {
-    let a = x.abs();
-    if a == 0.0 {
-        return Some("0".into());
-    }
-    if !(1e-3..1e5).contains(&a) {
-        return None;
-    }
-    let decimals = (3 - a.log10().floor() as i32).clamp(0, 8) as usize;
-    let s = format!("{x:.decimals$}");
-    Some(if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s })
+    significant(x, NumberStyle::PAGE)
 }
 
 fn triple(v: &[f64]) -> String {
@@ -84,14 +57,14 @@ fn figures_block(out: &mut String, charts: &[LineChart]) -> Result<()> {
 fn models(out: &mut String, data: &ReportData<'_>) {
     out.push_str("<h2>Models</h2>\n");
     let mut header = vec![String::new()];
-    header.extend(data.arms.iter().map(|a| escape(a.name())));
+    header.extend(data.arms.iter().map(|a| xml_escape(a.name())));
     let row = |label: &str, f: &dyn Fn(&crate::Robot) -> String| {
         let mut r = vec![label.to_string()];
         r.extend(data.arms.iter().map(|a| f(a)));
         (false, r)
     };
     let rows = vec![
-        row("source", &|a| escape(a.source())),
+        row("source", &|a| xml_escape(a.source())),
         row("joints", &|a| a.dof().to_string()),
         row("joint types", &|a| a.joints().iter().map(|j| position_unit_kind(j.kind)).collect::<Vec<_>>().join(" ")),
         row("total mass (kg)", &|a| num(a.total_mass())),
@@ -117,7 +90,7 @@ fn models(out: &mut String, data: &ReportData<'_>) {
             (
                 c.changed(),
                 vec![
-                    format!("{} {}", c.link + 1, escape(&c.name)),
+                    format!("{} {}", c.link + 1, xml_escape(&c.name)),
                     arrow(num(c.mass[0]), num(c.mass[1])),
                     arrow(triple(&c.com[0]), triple(&c.com[1])),
                     arrow(triple(&c.inertia[0]), triple(&c.inertia[1])),
@@ -149,12 +122,12 @@ fn gim(out: &mut String, data: &ReportData<'_>) -> Result<()> {
         data.options.range_samples,
         num(super::CONSTANT_RTOL),
         triple(&data.nominal),
-        escape(first.name()),
-        data.arms.get(1).map(|a| escape(a.name())).unwrap_or_else(|| "—".into())
+        xml_escape(first.name()),
+        data.arms.get(1).map(|a| xml_escape(a.name())).unwrap_or_else(|| "—".into())
     );
     let mut header = vec!["element".to_string(), "unit".to_string()];
     for a in &data.arms {
-        let name = escape(a.name());
+        let name = xml_escape(a.name());
         header.extend([format!("{name}: min"), "max".into(), "amplitude".into(), "class".into()]);
     }
     let scales: Vec<f64> =
@@ -183,7 +156,7 @@ fn gim(out: &mut String, data: &ReportData<'_>) -> Result<()> {
 fn metrics_table(out: &mut String, data: &ReportData<'_>, pick: &dyn Fn(&super::ArmRuns) -> &Outcome) {
     let first = data.arms[0];
     let mut header = vec!["joint".to_string()];
-    let names: Vec<String> = data.tracking.arms.iter().map(|a| escape(&a.name)).collect();
+    let names: Vec<String> = data.tracking.arms.iter().map(|a| xml_escape(&a.name)).collect();
     for what in ["RMS error", "peak error", "peak torque", "coupling share"] {
         for name in &names {
             header.push(format!("{what}<br>{name}"));
@@ -207,8 +180,8 @@ fn metrics_table(out: &mut String, data: &ReportData<'_>, pick: &dyn Fn(&super::
             let _ = writeln!(
                 out,
                 "<p class=\"note\">{}: {}</p>",
-                escape(&arm.name),
-                escape(&e.describe(&o.trajectory.joint_names))
+                xml_escape(&arm.name),
+                xml_escape(&e.describe(&o.trajectory.joint_names))
             );
         }
     }
@@ -226,12 +199,12 @@ fn tracking(out: &mut String, data: &ReportData<'_>) -> Result<()> {
          K_p = ω² m_i, K_d = 2ζω m_i with m_i the diagonal of {}'s mean GIM, ω = {} rad/s, ζ = {}. Computed torque: \
          each arm on its own model, K_p = ω², K_d = 2ζω. Coupling share: the part of each joint's torque effort \
          spent on off-diagonal inertia and Coriolis/centrifugal terms, ∫|c_i| dt / ∫(|d_i| + |c_i| + |g_i|) dt.</p>",
-        escape(data.arms[0].name()),
+        xml_escape(data.arms[0].name()),
         triple(data.demo.start()),
         triple(data.demo.goal()),
         num(crate::simulate::DEMO_DURATION),
-        num(super::SETTLE_TIME),
-        escape(data.arms[0].name()),
+        num(crate::simulate::SETTLE_TIME),
+        xml_escape(data.arms[0].name()),
         num(t.bandwidth.omega),
         num(t.bandwidth.zeta),
     );
@@ -268,7 +241,7 @@ fn steps(out: &mut String, data: &ReportData<'_>) -> Result<()> {
         num(s.output_step),
     );
     let mut header = vec!["stepped joint".to_string()];
-    header.extend(data.arms.iter().map(|a| format!("spread: {} (rad, m)", escape(a.name()))));
+    header.extend(data.arms.iter().map(|a| format!("spread: {} (rad, m)", xml_escape(a.name()))));
     let rows: Vec<(bool, Vec<String>)> = (0..data.arms[0].dof())
         .map(|j| {
             let mut row = vec![(j + 1).to_string()];
@@ -291,11 +264,11 @@ fn conditions(out: &mut String, data: &ReportData<'_>) {
          constant, or zero off the diagonal.</p>\n",
     );
     for (arm, analysis) in data.arms.iter().zip(&data.analyses) {
-        let _ = writeln!(out, "<h3>{}</h3>", escape(arm.name()));
+        let _ = writeln!(out, "<h3>{}</h3>", xml_escape(arm.name()));
         let analysis = match analysis {
             Ok(a) => a,
             Err(e) => {
-                let _ = writeln!(out, "<p class=\"note\">not analysed: {}</p>", escape(e));
+                let _ = writeln!(out, "<p class=\"note\">not analysed: {}</p>", xml_escape(e));
                 continue;
             }
         };
@@ -313,8 +286,8 @@ fn conditions(out: &mut String, data: &ReportData<'_>) {
                     v.class.as_str().to_string(),
                     joints,
                     v.amplitude.map(num).unwrap_or_else(|| "-".into()),
-                    escape(&constant),
-                    escape(&zero),
+                    xml_escape(&constant),
+                    xml_escape(&zero),
                 ];
                 (varying, row)
             })
@@ -332,7 +305,7 @@ fn conditions(out: &mut String, data: &ReportData<'_>) {
 
 /// The whole page.
 pub fn page(data: &ReportData<'_>) -> Result<String> {
-    let names: Vec<String> = data.arms.iter().map(|a| escape(a.name())).collect();
+    let names: Vec<String> = data.arms.iter().map(|a| xml_escape(a.name())).collect();
     let title = match names.as_slice() {
         [one] => format!("denoc report: {one}"),
         [first, rest @ ..] => format!("denoc report: {first} compared with {}", rest.join(", ")),

@@ -8,10 +8,10 @@
 //! shares side by side; and the step-response test ([`step_spread`]), which shows whether an
 //! arm answers a joint step the same way at every configuration.
 //!
-//! The pieces are public so that they can be used and tested on their own: the simulations
-//! set up by names behind `denoc simulate` ([`Scenario`], [`run`]), the GIM sweeps
+//! The pieces are public so that they can be used and tested on their own: the GIM sweeps
 //! ([`sweep_gim`], [`sampled_ranges`]), the comparisons ([`link_changes`],
-//! [`compare_tracking`]) and the charts ([`plots`]).
+//! [`compare_tracking`]) and the charts ([`plots`]). The simulations are set up by names as
+//! `denoc simulate` does it ([`crate::simulate::Scenario`], [`crate::simulate::run`]).
 //!
 //! Joints are 0-based in code and 1-based on the page.
 //!
@@ -27,7 +27,6 @@ pub mod figures;
 mod gim_sweep;
 mod html;
 pub mod plots;
-mod scenario;
 mod step;
 
 pub use compare::{
@@ -36,18 +35,24 @@ pub use compare::{
 pub use gim_sweep::{
     joint_range, sample_configurations, sampled_ranges, sweep_gim, ElementRange, ElementSweep, SweepLine,
 };
-pub use scenario::{
-    controller, reference, run, Bandwidth, ControllerKind, Outcome, Scenario, TrajectoryKind, GAIN_SAMPLES, GAIN_SEED,
-    SETTLE_TIME,
-};
 pub use step::{step_spread, StepSpread, StepTest};
 
-use crate::simulate::{demo, PointToPoint};
-use crate::{Result, Robot};
+use crate::simulate::{demo, Bandwidth, ControllerKind, Method, PointToPoint, SimulationOptions};
+use crate::simulate::{MAX_RECORD_BYTES, MAX_RK4_STEPS};
+use crate::{Error, Result, Robot};
 
 /// An element whose sampled amplitude is at most this fraction of the arm's largest element
 /// is shown as constant (and as zero when its values are that small too).
 pub const CONSTANT_RTOL: f64 = 1e-9;
+
+/// Most points of one one-joint GIM sweep.
+pub const MAX_SWEEP_POINTS: usize = 10_000;
+
+/// Most configurations sampled for the GIM element ranges.
+pub const MAX_RANGE_SAMPLES: usize = 1_000_000;
+
+/// Most configurations of the step-response test.
+pub const MAX_STEP_CONFIGURATIONS: usize = 1_000;
 
 /// Settings of a report.
 #[derive(Clone, Debug, PartialEq)]
@@ -87,6 +92,78 @@ impl Default for ReportOptions {
 }
 
 impl ReportOptions {
+    /// Refuse settings that cannot work, or would run too long or keep too much, for an arm
+    /// of `dof` joints, before anything is computed: the sample counts against
+    /// [`MAX_SWEEP_POINTS`], [`MAX_RANGE_SAMPLES`] and [`MAX_STEP_CONFIGURATIONS`]; the step
+    /// test's simulation settings as [`SimulationOptions::check`]; its kept responses (every
+    /// joint × configuration × sample) against [`MAX_RECORD_BYTES`] and, under RK4, its
+    /// steps (every joint × configuration × run) against [`MAX_RK4_STEPS`].
+    ///
+    /// # Errors
+    /// [`Error::InvalidOption`] for a count below the least that works, [`Error::TooLarge`]
+    /// naming the size and the limit.
+    ///
+    /// ```
+    /// use denoc::report::{ReportOptions, MAX_SWEEP_POINTS};
+    /// assert!(ReportOptions::default().check(6).is_ok());
+    /// let dense = ReportOptions { sweep_points: 1 << 20, ..ReportOptions::default() };
+    /// let err = dense.check(6).unwrap_err();
+    /// assert!(matches!(err, denoc::Error::TooLarge { limit, .. } if limit == MAX_SWEEP_POINTS as u64));
+    /// ```
+    pub fn check(&self, dof: usize) -> Result<()> {
+        let counts = [
+            ("points per GIM sweep", self.sweep_points, 2, MAX_SWEEP_POINTS, "points"),
+            ("configurations of the GIM ranges", self.range_samples, 1, MAX_RANGE_SAMPLES, "configurations"),
+            (
+                "configurations of the step-response test",
+                self.step_configurations,
+                2,
+                MAX_STEP_CONFIGURATIONS,
+                "configurations",
+            ),
+        ];
+        for (what, count, least, limit, unit) in counts {
+            if count < least {
+                return Err(Error::InvalidOption {
+                    what: what.into(),
+                    value: count.to_string(),
+                    reason: format!("at least {least} are needed"),
+                });
+            }
+            if count > limit {
+                return Err(Error::TooLarge { what: what.into(), size: count as u64, limit: limit as u64, unit, hint: None });
+            }
+        }
+        let test = &self.step_test;
+        let options =
+            SimulationOptions { duration: test.duration, method: test.method, output_step: test.output_step, torque_limits: None };
+        options.check(dof)?;
+        let runs = (dof * self.step_configurations) as f64;
+        let bytes = runs * (test.duration / test.output_step + 2.0) * 8.0;
+        if bytes > MAX_RECORD_BYTES as f64 {
+            return Err(Error::TooLarge {
+                what: format!("the step responses ({runs} runs of {} s sampled every {} s)", test.duration, test.output_step),
+                size: bytes as u64,
+                limit: MAX_RECORD_BYTES,
+                unit: "bytes",
+                hint: Some("a larger output step, a shorter step test or fewer configurations".into()),
+            });
+        }
+        if let Method::Rk4 { step } = test.method {
+            let steps = runs * (test.duration / step).ceil();
+            if steps > MAX_RK4_STEPS as f64 {
+                return Err(Error::TooLarge {
+                    what: format!("the step responses ({runs} RK4 runs of {} s in steps of {step} s)", test.duration),
+                    size: steps.min(u64::MAX as f64) as u64,
+                    limit: MAX_RK4_STEPS,
+                    unit: "steps",
+                    hint: Some("a longer RK4 step, a shorter step test or fewer configurations".into()),
+                });
+            }
+        }
+        Ok(())
+    }
+
     /// Fewer samples and shorter step tests (for doc-tests and quick looks).
     pub fn quick() -> Self {
         ReportOptions {
@@ -128,9 +205,11 @@ pub struct ReportData<'a> {
 /// Compute a report on `first`, compared with `other` when given (same joints required).
 ///
 /// # Errors
-/// [`crate::Error::Unsupported`] when the arms are not comparable or a setting is bad; the
-/// errors of the kernels and simulations.
+/// [`Error::Conflict`] when the arms are not comparable ([`check_comparable`]); as
+/// [`ReportOptions::check`] for a bad or too large setting; the errors of the kernels and
+/// simulations.
 pub fn build<'a>(first: &'a Robot, other: Option<&'a Robot>, options: &ReportOptions) -> Result<ReportData<'a>> {
+    options.check(first.dof())?;
     let mut arms = vec![first];
     if let Some(other) = other {
         check_comparable(first, other)?;

@@ -5,6 +5,7 @@
 //! carries the chart's title as its accessible `<title>` element, so a page can be checked
 //! for its plots by title.
 
+use crate::text::{fixed_point, xml_escape, NumberStyle};
 use crate::{Error, Result};
 use plotters::prelude::*;
 
@@ -48,9 +49,10 @@ pub struct LineChart {
     pub series: Vec<Series>,
 }
 
-/// A number for an axis tick: 4 significant digits, exponent form outside [1e-3, 1e5).
+/// A number for an axis tick: the page's fixed-point form ([`NumberStyle::PAGE`]), outside
+/// its range a short exponent form with 3 significant digits (ticks are narrow).
 fn tick(x: f64) -> String {
-    super::html::fixed_point(x).unwrap_or_else(|| format!("{x:.2e}"))
+    fixed_point(x, NumberStyle::PAGE).unwrap_or_else(|| format!("{x:.2e}"))
 }
 
 /// The range [lo, hi] of the finite values, widened so that a flat line sits in a band of
@@ -68,27 +70,10 @@ fn padded_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (mid - half, mid + half)
 }
 
-/// Escape text for XML character data and attribute values.
-pub fn escape(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    for c in text.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&#39;"),
-            c => out.push(c),
-        }
-    }
-    out
-}
-
 /// Draw `chart` as a standalone `<svg>` element of `size` pixels.
 ///
 /// # Errors
-/// [`Error::Unsupported`] naming the chart when the drawing fails (it does not for finite
-/// data).
+/// [`Error::Output`] naming the chart when the drawing fails (it does not for finite data).
 ///
 /// ```
 /// use denoc::report::plots::{svg, LineChart, Series, CHART_SIZE};
@@ -108,14 +93,14 @@ pub fn escape(text: &str) -> String {
 /// ```
 pub fn svg(chart: &LineChart, size: (u32, u32)) -> Result<String> {
     let mut out = String::new();
-    draw(chart, size, &mut out)
-        .map_err(|e| Error::Unsupported(format!("cannot draw the chart '{}': {e}", chart.title)))?;
+    let failed = |reason: String| Error::Output { what: format!("the chart '{}'", chart.title), reason };
+    draw(chart, size, &mut out).map_err(|e| failed(e.to_string()))?;
     // the accessible title right after the opening tag
     let body = out.trim_start();
     let body = body.strip_prefix("<?xml version=\"1.0\" encoding=\"UTF-8\"?>").unwrap_or(body).trim_start();
-    let close = body.find('>').ok_or_else(|| Error::Unsupported(format!("chart '{}': no SVG drawn", chart.title)))?;
+    let close = body.find('>').ok_or_else(|| failed("no SVG was drawn".into()))?;
     let (open, rest) = body.split_at(close);
-    Ok(format!("{open} role=\"img\"><title>{}</title>{}", escape(&chart.title), &rest[1..]))
+    Ok(format!("{open} role=\"img\"><title>{}</title>{}", xml_escape(&chart.title), &rest[1..]))
 }
 
 /// The plotters part of [`svg`].

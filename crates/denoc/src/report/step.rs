@@ -74,7 +74,8 @@ impl StepSpread {
 /// at the same time, over all joints and times ([`StepSpread::per_joint`]).
 ///
 /// # Errors
-/// [`Error::Unsupported`] for fewer than two configurations or a bad setting; the errors of
+/// [`Error::InvalidOption`] for fewer than two configurations or a bad step,
+/// [`Error::TooLarge`] for more than [`super::MAX_STEP_CONFIGURATIONS`]; the errors of
 /// [`crate::simulate::simulate`] (wrong lengths, a failed integration).
 ///
 /// ```
@@ -89,16 +90,28 @@ impl StepSpread {
 pub fn step_spread(robot: &Robot, gains: &PdGains, configurations: &[Vec<f64>], test: &StepTest) -> Result<StepSpread> {
     let n = robot.dof();
     if configurations.len() < 2 {
-        return Err(Error::Unsupported(format!(
-            "the step-response test compares at least 2 configurations, got {}",
-            configurations.len()
-        )));
+        return Err(Error::InvalidOption {
+            what: "configurations of the step-response test".into(),
+            value: configurations.len().to_string(),
+            reason: "at least 2 are needed to compare".into(),
+        });
+    }
+    if configurations.len() > super::MAX_STEP_CONFIGURATIONS {
+        return Err(Error::TooLarge {
+            what: "configurations of the step-response test".into(),
+            size: configurations.len() as u64,
+            limit: super::MAX_STEP_CONFIGURATIONS as u64,
+            unit: "configurations",
+            hint: None,
+        });
     }
     for (what, step) in [("revolute step", test.step_revolute), ("prismatic step", test.step_prismatic)] {
         if !(step.is_finite() && step > 0.0) {
-            return Err(Error::Unsupported(format!(
-                "the {what} of the step-response test must be positive, got {step}"
-            )));
+            return Err(Error::InvalidOption {
+                what: format!("{what} of the step-response test"),
+                value: step.to_string(),
+                reason: "must be a positive number (rad or m)".into(),
+            });
         }
     }
     let options = SimulationOptions {

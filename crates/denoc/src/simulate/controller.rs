@@ -7,6 +7,7 @@
 //! integral of the tracking error, is carried by the simulator as part of the integrated state
 //! and handed to every controller in [`JointState::error_integral`].
 
+use super::setting;
 use super::trajectory::Reference;
 use crate::dynamics::{self, Workspace};
 use crate::{Error, Result, Robot};
@@ -39,20 +40,28 @@ pub trait Controller {
 fn check_gains(what: &str, gains: &[f64]) -> Result<()> {
     match gains.iter().position(|g| !(g.is_finite() && *g >= 0.0)) {
         None => Ok(()),
-        Some(i) => Err(Error::Unsupported(format!(
-            "{what} of joint {} must be finite and not negative, got {}",
-            i + 1,
-            gains[i]
-        ))),
+        Some(i) => Err(Error::InvalidOption {
+            what: format!("{what} of joint {}", i + 1),
+            value: gains[i].to_string(),
+            reason: "must be finite and not negative".into(),
+        }),
     }
 }
 
 fn check_bandwidth(omega: f64, zeta: f64) -> Result<()> {
     if !(omega.is_finite() && omega > 0.0) {
-        return Err(Error::Unsupported(format!("the bandwidth ω must be positive (rad/s), got {omega}")));
+        return Err(Error::InvalidOption {
+            what: setting::OMEGA.into(),
+            value: omega.to_string(),
+            reason: "must be a positive number of rad/s".into(),
+        });
     }
     if !(zeta.is_finite() && zeta >= 0.0) {
-        return Err(Error::Unsupported(format!("the damping ratio ζ must not be negative, got {zeta}")));
+        return Err(Error::InvalidOption {
+            what: setting::ZETA.into(),
+            value: zeta.to_string(),
+            reason: "must be finite and not negative".into(),
+        });
     }
     Ok(())
 }
@@ -91,7 +100,7 @@ impl PdGains {
     /// ([`mean_gim_diagonal`]) it is the usual design for a configuration-dependent arm.
     ///
     /// # Errors
-    /// [`Error::Unsupported`] for ω ≤ 0, ζ < 0 or a negative or non-finite inertia.
+    /// [`Error::InvalidOption`] for ω ≤ 0, ζ < 0 or a negative or non-finite inertia.
     ///
     /// ```
     /// let g = denoc::simulate::PdGains::from_inertia(&[2.0], 10.0, 1.0).unwrap();
@@ -188,7 +197,7 @@ pub fn gim_diagonal(robot: &Robot, q: &[f64]) -> Result<Vec<f64>> {
 /// [0, 0.1] m if prismatic.
 ///
 /// # Errors
-/// [`Error::Unsupported`] for zero samples.
+/// [`Error::InvalidOption`] for zero samples.
 ///
 /// ```
 /// let robot = denoc::model::bundled("planar-2r").unwrap();
@@ -198,7 +207,11 @@ pub fn gim_diagonal(robot: &Robot, q: &[f64]) -> Result<Vec<f64>> {
 /// ```
 pub fn mean_gim_diagonal(robot: &Robot, samples: usize, seed: u64) -> Result<Vec<f64>> {
     if samples == 0 {
-        return Err(Error::Unsupported("the mean GIM needs at least one sample configuration".into()));
+        return Err(Error::InvalidOption {
+            what: "configurations of the mean GIM".into(),
+            value: "0".into(),
+            reason: "at least one configuration is needed".into(),
+        });
     }
     let n = robot.dof();
     let ranges: Vec<(f64, f64)> = robot.joints().iter().map(|j| j.sampling_range()).collect();
@@ -252,7 +265,7 @@ impl Pd {
     ///
     /// # Errors
     /// [`Error::DimensionMismatch`] when a gain vector does not have `dof` entries,
-    /// [`Error::Unsupported`] for a negative or non-finite gain.
+    /// [`Error::InvalidOption`] for a negative or non-finite gain.
     pub fn new(gains: PdGains, dof: usize) -> Result<Self> {
         gains.check(dof)?;
         Ok(Pd { gains })
@@ -403,7 +416,7 @@ impl ComputedTorque {
     /// Computed torque on `model` with K_p = ω², K_d = 2ζω on every joint.
     ///
     /// # Errors
-    /// [`Error::Unsupported`] for ω ≤ 0 or ζ < 0.
+    /// [`Error::InvalidOption`] for ω ≤ 0 or ζ < 0.
     pub fn new(model: Robot, omega: f64, zeta: f64) -> Result<Self> {
         check_bandwidth(omega, zeta)?;
         let n = model.dof();

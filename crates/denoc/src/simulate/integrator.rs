@@ -16,8 +16,14 @@
 //! J. R. Dormand, P. J. Prince, *A family of embedded Runge–Kutta formulae*, J. Comput. Appl.
 //! Math. 6 (1980) 19–26.
 
+use super::setting;
+use super::StopCause;
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
+
+/// Most steps one RK4 integration may take (checked before it starts: RK4 has no step budget
+/// of its own).
+pub const MAX_RK4_STEPS: u64 = 10_000_000;
 
 /// A system of first-order ordinary differential equations ẋ = f(t, x).
 ///
@@ -114,29 +120,84 @@ impl Method {
     /// Reject non-positive or non-finite settings.
     ///
     /// # Errors
-    /// [`Error::Unsupported`] naming the setting and the value.
+    /// [`Error::InvalidOption`] naming the setting ([`setting`]) and the value.
+    ///
+    /// ```
+    /// use denoc::simulate::{setting, Method};
+    /// let err = Method::Rk4 { step: -0.01 }.check().unwrap_err();
+    /// assert!(matches!(err, denoc::Error::InvalidOption { ref what, .. } if what == setting::RK4_STEP));
+    /// ```
     pub fn check(&self) -> Result<()> {
-        let bad = |what: &str, v: f64| Err(Error::Unsupported(format!("{what} must be a positive number, got {v}")));
+        let bad = |what: &str, v: f64| {
+            Err(Error::InvalidOption {
+                what: what.into(),
+                value: v.to_string(),
+                reason: "must be a positive number".into(),
+            })
+        };
         match self {
-            Method::Rk4 { step } if !(step.is_finite() && *step > 0.0) => bad("the RK4 step", *step),
+            Method::Rk4 { step } if !(step.is_finite() && *step > 0.0) => bad(setting::RK4_STEP, *step),
             Method::DormandPrince(tol) => {
                 if !(tol.rtol.is_finite() && tol.rtol > 0.0) {
-                    return bad("the relative tolerance", tol.rtol);
+                    return bad(setting::RELATIVE_TOLERANCE, tol.rtol);
                 }
                 if !(tol.atol.is_finite() && tol.atol > 0.0) {
-                    return bad("the absolute tolerance", tol.atol);
+                    return bad(setting::ABSOLUTE_TOLERANCE, tol.atol);
                 }
                 if let Some(h) = tol.initial_step.filter(|h| !(h.is_finite() && *h > 0.0)) {
-                    return bad("the initial step", h);
+                    return bad(setting::INITIAL_STEP, h);
                 }
                 if tol.max_step.is_nan() || tol.max_step <= 0.0 {
-                    return bad("the largest step", tol.max_step);
+                    return bad(setting::LARGEST_STEP, tol.max_step);
                 }
                 Ok(())
             }
             Method::Rk4 { .. } => Ok(()),
         }
     }
+
+    /// [`Method::check`], and for RK4 a step no longer than the run's `span` (s) and at most
+    /// [`MAX_RK4_STEPS`] steps to cover it.
+    ///
+    /// # Errors
+    /// As [`Method::check`]; [`Error::InvalidOption`] for an RK4 step longer than a run that
+    /// is not empty; [`Error::TooLarge`] (unit `"steps"`) for too many RK4 steps.
+    ///
+    /// ```
+    /// use denoc::simulate::{Method, MAX_RK4_STEPS};
+    /// assert!(Method::Rk4 { step: 1e-3 }.check_run(2.0).is_ok());
+    /// // one step of 5 s cannot sample a 2 s run
+    /// assert!(matches!(Method::Rk4 { step: 5.0 }.check_run(2.0), Err(denoc::Error::InvalidOption { .. })));
+    /// let err = Method::Rk4 { step: 1e-9 }.check_run(100.0).unwrap_err();
+    /// assert!(matches!(err, denoc::Error::TooLarge { size, limit, unit: "steps", .. } if size == 100_000_000_000 && limit == MAX_RK4_STEPS));
+    /// ```
+    pub fn check_run(&self, span: f64) -> Result<()> {
+        self.check()?;
+        let Method::Rk4 { step } = *self else { return Ok(()) };
+        if span > 0.0 && step > span {
+            return Err(Error::InvalidOption {
+                what: setting::RK4_STEP.into(),
+                value: step.to_string(),
+                reason: format!("longer than the run ({span} s); a fixed step must divide the run into at least one step"),
+            });
+        }
+        let steps = rk4_steps(span, step);
+        if steps > MAX_RK4_STEPS as f64 {
+            return Err(Error::TooLarge {
+                what: format!("RK4 integration of {span} s in steps of {step} s"),
+                size: steps.min(u64::MAX as f64) as u64,
+                limit: MAX_RK4_STEPS,
+                unit: "steps",
+                hint: Some("a longer RK4 step, or the adaptive Dormand–Prince integrator".into()),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// The number of RK4 steps of length ≤ `step` that cover `span` (at least one).
+fn rk4_steps(span: f64, step: f64) -> f64 {
+    ((span / step) * (1.0 - 1e-12)).ceil().max(1.0)
 }
 
 /// Work done by one integration.
@@ -213,9 +274,9 @@ impl Step<'_> {
 ///
 /// # Errors
 /// [`Error::DimensionMismatch`] when `x` does not have the system's dimension,
-/// [`Error::Unsupported`] for a bad method setting or `t1 < t0`, [`Error::Simulation`] when
-/// the adaptive step size underflows or the step budget runs out, and any error of the
-/// system or the observer.
+/// [`Error::InvalidOption`] for a bad method setting or `t1 < t0`, as [`Method::check_run`]
+/// for the RK4 step, [`Error::SimulationStopped`] when the adaptive step size underflows or
+/// the step budget runs out ([`StopCause`]), and any error of the system or the observer.
 ///
 /// ```
 /// use denoc::simulate::{integrate, Method, OdeSystem, Tolerances};
@@ -250,10 +311,13 @@ where
         return Err(Error::DimensionMismatch { what: "state".into(), expected: system.dim(), found: x.len() });
     }
     if !(t0.is_finite() && t1.is_finite() && t1 >= t0) {
-        return Err(Error::Unsupported(format!(
-            "the integration interval [{t0}, {t1}] is not a forward time interval"
-        )));
+        return Err(Error::InvalidOption {
+            what: "integration interval".into(),
+            value: format!("[{t0}, {t1}]"),
+            reason: "must be a forward interval of finite times".into(),
+        });
     }
+    method.check_run(t1 - t0)?;
     match method {
         Method::Rk4 { step } => rk4(system, *step, t0, t1, x, observe),
         Method::DormandPrince(tol) => dormand_prince(system, tol, t0, t1, x, observe),
@@ -286,7 +350,7 @@ where
     let n = x.len();
     let mut stats = IntegrationStats::default();
     let span = t1 - t0;
-    let count = ((span / step) * (1.0 - 1e-12)).ceil().max(1.0) as usize;
+    let count = rk4_steps(span, step) as usize;
     let h = span / count as f64;
     let [mut k1, mut k2, mut k3, mut k4, mut tmp] = std::array::from_fn(|_| vec![0.0; n]);
     let (mut x0, mut x1) = (x.to_vec(), vec![0.0; n]);
@@ -437,12 +501,9 @@ where
     let mut last_rejected = false;
     while t < t1 {
         if stats.steps + stats.rejected >= tol.max_steps {
-            return Err(Error::Simulation {
+            return Err(Error::SimulationStopped {
                 time: t,
-                message: format!(
-                    "{} integration steps were not enough to reach t = {t1} s; loosen the tolerances or raise the step budget",
-                    tol.max_steps
-                ),
+                cause: StopCause::StepBudget { steps: tol.max_steps, end: t1 },
             });
         }
         h = h.min(tol.max_step);
@@ -453,10 +514,7 @@ where
             h = remaining;
         }
         if h <= 16.0 * f64::EPSILON * t.abs().max(1.0) {
-            return Err(Error::Simulation {
-                time: t,
-                message: format!("the step size fell to {h:e} s; the dynamics are too stiff or not smooth here for the tolerances asked"),
-            });
+            return Err(Error::SimulationStopped { time: t, cause: StopCause::StepUnderflow { step: h } });
         }
         combine(&mut tmp, &x0, h, &[(A21, &k1)]);
         system.derivative(t + C2 * h, &tmp, &mut k2)?;
@@ -569,9 +627,18 @@ mod tests {
     #[test]
     fn bad_settings_are_refused() {
         let mut x = [1.0, 0.0];
-        assert!(integrate(&mut Oscillator, &Method::Rk4 { step: 0.0 }, 0.0, 1.0, &mut x, |_, _| Ok(())).is_err());
+        let run = |method: &Method, x: &mut [f64]| integrate(&mut Oscillator, method, 0.0, 1.0, x, |_, _| Ok(()));
+        let is_option = |r: Result<IntegrationStats>, name: &str| {
+            matches!(r, Err(Error::InvalidOption { ref what, .. }) if what == name)
+        };
+        assert!(is_option(run(&Method::Rk4 { step: 0.0 }, &mut x), setting::RK4_STEP));
         let nan = Method::DormandPrince(Tolerances::new(f64::NAN, 1e-9));
-        assert!(integrate(&mut Oscillator, &nan, 0.0, 1.0, &mut x, |_, _| Ok(())).is_err());
+        assert!(is_option(run(&nan, &mut x), setting::RELATIVE_TOLERANCE));
+        // a fixed step longer than the run, and more fixed steps than the limit, before any work
+        assert!(is_option(run(&Method::Rk4 { step: 1.5 }, &mut x), setting::RK4_STEP));
+        let tiny = Method::Rk4 { step: 1e-8 };
+        assert!(matches!(run(&tiny, &mut x), Err(Error::TooLarge { size: 100_000_000, unit: "steps", .. })));
+        assert!(run(&Method::Rk4 { step: 1.0 }, &mut x).is_ok());
         let mut short = [1.0];
         assert!(matches!(
             integrate(&mut Oscillator, &Method::default(), 0.0, 1.0, &mut short, |_, _| Ok(())),
@@ -585,6 +652,11 @@ mod tests {
         let tol = Tolerances { max_steps: 5, ..Tolerances::new(1e-12, 1e-12) };
         let err =
             integrate(&mut Oscillator, &Method::DormandPrince(tol), 0.0, 10.0, &mut x, |_, _| Ok(())).unwrap_err();
-        assert!(matches!(err, Error::Simulation { time, .. } if time > 0.0 && time < 10.0), "{err}");
+        assert!(
+            matches!(err, Error::SimulationStopped { time, cause: StopCause::StepBudget { steps: 5, end } } if time > 0.0 && time < 10.0 && end == 10.0),
+            "{err}"
+        );
+        // the library's message names no option of a program built on it
+        assert!(!err.to_string().contains("--") && !err.to_string().contains("budget"), "{err}");
     }
 }

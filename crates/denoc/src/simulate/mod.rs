@@ -13,7 +13,9 @@
 //! them. Sampled output (q, q̇, q̈, τ, reference) comes from the integrator's interpolant at a
 //! fixed output step, independent of the integration steps.
 //!
-//! Joint `i` in code is joint `i + 1` in the reports.
+//! Joint `i` in code is joint `i + 1` in the reports. [`run`] sets a simulation up by names
+//! (controller, trajectory, bandwidth: a [`Scenario`]), as `denoc simulate` and the report
+//! ask for it.
 //!
 //! ```
 //! use denoc::simulate::{self, mean_gim_diagonal, GravityCompensatedPd, PdGains, SimulationOptions};
@@ -32,19 +34,26 @@ mod controller;
 mod integrator;
 mod metrics;
 mod record;
+mod scenario;
 mod serde_infinity;
+mod stop;
 mod trajectory;
 
 pub use controller::{
     gim_diagonal, mean_gim_diagonal, ComputedTorque, Controller, GravityCompensatedPd, JointState, Pd, PdGains, Pid,
     PidGains, ZeroTorque,
 };
-pub use integrator::{integrate, IntegrationStats, Method, OdeSystem, Step, Tolerances};
+pub use integrator::{integrate, IntegrationStats, Method, OdeSystem, Step, Tolerances, MAX_RK4_STEPS};
 pub use metrics::{
     coupling_share, energy_drift, torque_parts, tracking, Energy, EnergyDrift, EnergyMeter, TorqueParts,
     TrackingMetrics,
 };
 pub use record::{Event, EventKind, JointSeries, Trajectory};
+pub use scenario::{
+    controller, reference, run, Bandwidth, ControllerKind, Outcome, Scenario, TrajectoryKind, GAIN_SAMPLES, GAIN_SEED,
+    SETTLE_TIME,
+};
+pub use stop::StopCause;
 pub use trajectory::{
     demo, PointToPoint, Profile, ProfilePoint, Quintic, Reference, ReferenceTrajectory, Setpoint, Trapezoidal,
     DEMO_DURATION,
@@ -54,8 +63,44 @@ use crate::dynamics::{self, check_vector, Workspace};
 use crate::{Error, Result, Robot};
 use serde::{Deserialize, Serialize};
 
-/// Most output samples one run may ask for (a guard against an output step far too small).
-pub const MAX_SAMPLES: usize = 10_000_000;
+/// Largest record one run may ask for, in bytes of its sampled numbers (samples × (1 + 7n)
+/// channels × 8 bytes: time, q, q̇, q̈, τ and the three reference channels): a guard against an
+/// output step far too small for the duration. 256 MiB.
+pub const MAX_RECORD_BYTES: u64 = 256 * 1024 * 1024;
+
+/// The names the simulation gives its settings in errors (the `what` of
+/// [`Error::InvalidOption`] and [`Error::DimensionMismatch`]), for a caller that maps them to
+/// its own (the CLI to its flags).
+pub mod setting {
+    /// [`super::SimulationOptions::duration`].
+    pub const DURATION: &str = "simulated duration";
+    /// [`super::SimulationOptions::output_step`].
+    pub const OUTPUT_STEP: &str = "output step";
+    /// The step of [`super::Method::Rk4`].
+    pub const RK4_STEP: &str = "RK4 step";
+    /// [`super::Tolerances::rtol`].
+    pub const RELATIVE_TOLERANCE: &str = "relative tolerance";
+    /// [`super::Tolerances::atol`].
+    pub const ABSOLUTE_TOLERANCE: &str = "absolute tolerance";
+    /// [`super::Tolerances::initial_step`].
+    pub const INITIAL_STEP: &str = "initial step";
+    /// [`super::Tolerances::max_step`].
+    pub const LARGEST_STEP: &str = "largest step";
+    /// [`super::Bandwidth::omega`], the closed-loop natural frequency.
+    pub const OMEGA: &str = "natural frequency ω";
+    /// [`super::Bandwidth::zeta`], the closed-loop damping ratio.
+    pub const ZETA: &str = "damping ratio ζ";
+    /// [`super::Scenario::move_time`].
+    pub const MOVE_TIME: &str = "move time";
+    /// [`super::Scenario::from`], the start of the move (and of free motion).
+    pub const START: &str = "start of the move";
+    /// [`super::Scenario::to`], the goal of the move.
+    pub const GOAL: &str = "goal of the move";
+    /// The initial joint positions of [`super::simulate`].
+    pub const INITIAL_Q: &str = "initial q";
+    /// The initial joint velocities of [`super::simulate`].
+    pub const INITIAL_QD: &str = "initial qd";
+}
 
 /// Settings of one simulation.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -82,23 +127,48 @@ impl Default for SimulationOptions {
 }
 
 impl SimulationOptions {
-    fn check(&self, n: usize) -> Result<()> {
-        if !(self.duration.is_finite() && self.duration > 0.0) {
-            return Err(Error::Unsupported(format!(
-                "the simulated duration must be positive (s), got {}",
-                self.duration
-            )));
+    /// Refuse settings that cannot run, or would run too long or record too much, before
+    /// anything is allocated.
+    ///
+    /// # Errors
+    /// [`Error::InvalidOption`] naming the setting ([`setting`]); [`Error::TooLarge`] for a
+    /// record over [`MAX_RECORD_BYTES`] (unit `"bytes"`) or an RK4 run over
+    /// [`MAX_RK4_STEPS`] (unit `"steps"`); [`Error::DimensionMismatch`] for torque limits of
+    /// another length than `n`.
+    ///
+    /// ```
+    /// use denoc::simulate::{SimulationOptions, MAX_RECORD_BYTES};
+    /// // 1000 s sampled every microsecond: 10⁹ samples of 15 channels for the planar 2R arm
+    /// let options = SimulationOptions { duration: 1000.0, output_step: 1e-6, ..Default::default() };
+    /// let err = options.check(2).unwrap_err();
+    /// assert!(matches!(err, denoc::Error::TooLarge { unit: "bytes", size, limit, .. } if size > 100_000_000_000 && limit == MAX_RECORD_BYTES));
+    /// assert!(SimulationOptions::default().check(2).is_ok());
+    /// ```
+    pub fn check(&self, n: usize) -> Result<()> {
+        let positive = |what: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(Error::InvalidOption {
+                    what: what.into(),
+                    value: v.to_string(),
+                    reason: "must be a positive number of seconds".into(),
+                })
+            }
+        };
+        positive(setting::DURATION, self.duration)?;
+        positive(setting::OUTPUT_STEP, self.output_step)?;
+        let bytes = (self.duration / self.output_step + 2.0) * (1 + 7 * n) as f64 * 8.0;
+        if bytes > MAX_RECORD_BYTES as f64 {
+            return Err(Error::TooLarge {
+                what: format!("the record of {} s sampled every {} s ({} channels)", self.duration, self.output_step, 1 + 7 * n),
+                size: bytes.min(u64::MAX as f64) as u64,
+                limit: MAX_RECORD_BYTES,
+                unit: "bytes",
+                hint: Some("a larger output step or a shorter duration".into()),
+            });
         }
-        if !(self.output_step.is_finite() && self.output_step > 0.0) {
-            return Err(Error::Unsupported(format!("the output step must be positive (s), got {}", self.output_step)));
-        }
-        if self.duration / self.output_step > MAX_SAMPLES as f64 {
-            return Err(Error::Unsupported(format!(
-                "{} s sampled every {} s is more than {MAX_SAMPLES} samples; use a larger output step",
-                self.duration, self.output_step
-            )));
-        }
-        self.method.check()?;
+        self.method.check_run(self.duration)?;
         if let Some(limits) = &self.torque_limits {
             if limits.len() != n {
                 return Err(Error::DimensionMismatch {
@@ -108,11 +178,11 @@ impl SimulationOptions {
                 });
             }
             if let Some(i) = limits.iter().position(|l| l.is_nan() || *l < 0.0) {
-                return Err(Error::Unsupported(format!(
-                    "the torque limit of joint {} must not be negative, got {}",
-                    i + 1,
-                    limits[i]
-                )));
+                return Err(Error::InvalidOption {
+                    what: format!("torque limit of joint {}", i + 1),
+                    value: limits[i].to_string(),
+                    reason: "must not be negative (N·m or N; infinite for none)".into(),
+                });
             }
         }
         Ok(())
@@ -155,11 +225,11 @@ pub fn torque_limits(robot: &Robot) -> Option<Vec<f64>> {
     limits.iter().any(|l| l.is_finite()).then_some(limits)
 }
 
-/// Wrap an error with the simulated time (once).
+/// Wrap an error of the controller or the dynamics with the simulated time (once).
 fn at_time(t: f64) -> impl Fn(Error) -> Error {
     move |e| match e {
-        Error::Simulation { .. } => e,
-        other => Error::Simulation { time: t, message: other.to_string() },
+        Error::SimulationStopped { .. } => e,
+        other => Error::SimulationStopped { time: t, cause: StopCause::Dynamics(Box::new(other)) },
     }
 }
 
@@ -358,9 +428,10 @@ impl Recorder {
 ///
 /// # Errors
 /// [`Error::DimensionMismatch`] or [`Error::NonFinite`] for bad initial vectors or a
-/// reference with another number of joints; [`Error::Unsupported`] for bad options;
-/// [`Error::Simulation`] with the time when the integration cannot go on (the controller or
-/// the dynamics fail, the state or torque becomes non-finite, the step size underflows).
+/// reference with another number of joints; as [`SimulationOptions::check`] for bad or too
+/// large options; [`Error::SimulationStopped`] with the time and a [`StopCause`] when the
+/// integration cannot go on (the controller or the dynamics fail, the state or torque becomes
+/// non-finite, the step size underflows, the step budget runs out).
 ///
 /// ```
 /// use denoc::simulate::{simulate, tracking, ComputedTorque, SimulationOptions};
@@ -408,8 +479,8 @@ pub fn simulate_with_progress(
     progress: &mut dyn FnMut(f64),
 ) -> Result<Trajectory> {
     let n = plant.dof();
-    check_vector(plant, "initial q", q0)?;
-    check_vector(plant, "initial qd", qd0)?;
+    check_vector(plant, setting::INITIAL_Q, q0)?;
+    check_vector(plant, setting::INITIAL_QD, qd0)?;
     if reference.dof() != n {
         return Err(Error::DimensionMismatch {
             what: "reference trajectory".into(),

@@ -65,7 +65,11 @@ fn check_duration(duration: f64) -> Result<()> {
     if duration.is_finite() && duration > 0.0 {
         Ok(())
     } else {
-        Err(Error::Unsupported(format!("a profile's duration must be a positive number of seconds, got {duration}")))
+        Err(Error::InvalidOption {
+            what: "profile duration".into(),
+            value: duration.to_string(),
+            reason: "must be a positive number of seconds".into(),
+        })
     }
 }
 
@@ -104,7 +108,7 @@ impl Quintic {
     /// The quintic from `start` to `end` in `duration` seconds.
     ///
     /// # Errors
-    /// [`Error::Unsupported`] for a duration that is not positive, [`Error::NonFinite`] for
+    /// [`Error::InvalidOption`] for a duration that is not positive, [`Error::NonFinite`] for
     /// a non-finite boundary value.
     pub fn new(start: ProfilePoint, end: ProfilePoint, duration: f64) -> Result<Self> {
         check_duration(duration)?;
@@ -221,13 +225,18 @@ impl Trapezoidal {
     /// `amax`, in the shortest time or in `duration` when given (and not shorter).
     ///
     /// # Errors
-    /// [`Error::Unsupported`] when a limit is not positive and finite, or `duration` is
-    /// shorter than [`Trapezoidal::min_duration`]; [`Error::NonFinite`] for a non-finite end.
+    /// [`Error::InvalidOption`] when a limit is not positive and finite; [`Error::Conflict`]
+    /// when `duration` is shorter than [`Trapezoidal::min_duration`]; [`Error::NonFinite`] for
+    /// a non-finite end.
     pub fn new(q0: f64, q1: f64, vmax: f64, amax: f64, duration: Option<f64>) -> Result<Self> {
         check_finite("trapezoidal profile ends", &[q0, q1])?;
         for (what, v) in [("velocity limit", vmax), ("acceleration limit", amax)] {
             if !(v.is_finite() && v > 0.0) {
-                return Err(Error::Unsupported(format!("a trapezoidal profile's {what} must be positive, got {v}")));
+                return Err(Error::InvalidOption {
+                    what: format!("trapezoidal profile's {what}"),
+                    value: v.to_string(),
+                    reason: "must be a positive number".into(),
+                });
             }
         }
         let d = (q1 - q0).abs();
@@ -237,9 +246,12 @@ impl Trapezoidal {
             Some(t) => {
                 check_duration(t)?;
                 if t < t_min * (1.0 - 1e-12) {
-                    return Err(Error::Unsupported(format!(
-                        "a move of {d} in {t} s breaks the limits (velocity {vmax}, acceleration {amax}); it needs at least {t_min} s"
-                    )));
+                    return Err(Error::Conflict {
+                        what: format!("a trapezoidal move of {d} in {t} s"),
+                        reason: format!(
+                            "it breaks the limits (velocity {vmax}, acceleration {amax}); it needs at least {t_min} s"
+                        ),
+                    });
                 }
                 t.max(t_min)
             }
@@ -344,7 +356,7 @@ impl PointToPoint {
     ///
     /// # Errors
     /// [`Error::DimensionMismatch`] when the lengths differ, [`Error::NonFinite`],
-    /// [`Error::Unsupported`] for a duration that is not positive.
+    /// [`Error::InvalidOption`] for a duration that is not positive.
     pub fn quintic(start: &[f64], goal: &[f64], duration: f64) -> Result<Self> {
         check_ends(start, goal)?;
         let profiles = start
@@ -388,12 +400,11 @@ impl PointToPoint {
         let mut big_t = duration.unwrap_or(0.0);
         for i in 0..start.len() {
             if !(vmax[i] > 0.0 && amax[i] > 0.0) {
-                return Err(Error::Unsupported(format!(
-                    "joint {}: a trapezoidal move needs positive velocity and acceleration limits, got {} and {}",
-                    i + 1,
-                    vmax[i],
-                    amax[i]
-                )));
+                return Err(Error::InvalidOption {
+                    what: format!("velocity and acceleration limits of joint {} for a trapezoidal move", i + 1),
+                    value: format!("{} and {}", vmax[i], amax[i]),
+                    reason: "must both be positive".into(),
+                });
             }
             big_t = big_t.max(Trapezoidal::min_duration(goal[i] - start[i], vmax[i], amax[i]));
         }

@@ -1,10 +1,11 @@
 //! One simulation set up by names — controller, trajectory, bandwidth — as `denoc simulate`
-//! and the report ask for it, and its summary (tracking metrics, coupling share, events).
+//! and the report ask for it, and its summary (tracking metrics, coupling share, events, and
+//! for free motion the energy drift).
 
-use crate::simulate::{
-    self, coupling_share, demo, mean_gim_diagonal, tracking, ComputedTorque, Controller, GravityCompensatedPd, Method,
-    Pd, PdGains, Pid, PidGains, PointToPoint, ReferenceTrajectory, SimulationOptions, TrackingMetrics, Trajectory,
-    DEMO_DURATION,
+use super::{
+    coupling_share, demo, energy_drift, mean_gim_diagonal, setting, simulate_with_progress, torque_limits, tracking,
+    ComputedTorque, Controller, EnergyDrift, GravityCompensatedPd, Method, Pd, PdGains, Pid, PidGains, PointToPoint,
+    ReferenceTrajectory, SimulationOptions, TrackingMetrics, Trajectory, ZeroTorque, DEMO_DURATION,
 };
 use crate::{Error, Result, Robot};
 use serde::Serialize;
@@ -30,13 +31,19 @@ pub enum ControllerKind {
     PdGravity,
     /// Computed torque on the arm's own model (K_p = ω², K_d = 2ζω).
     ComputedTorque,
+    /// No control ([`ZeroTorque`]): the arm moves freely under gravity from the start of the
+    /// move, at rest; the run's energy drift measures the integration error.
+    #[serde(rename = "none")]
+    Free,
 }
 
 impl ControllerKind {
     /// The name used on the command line and in records.
     ///
     /// ```
-    /// assert_eq!(denoc::report::ControllerKind::PdGravity.name(), "pd-gravity");
+    /// use denoc::simulate::ControllerKind;
+    /// assert_eq!(ControllerKind::PdGravity.name(), "pd-gravity");
+    /// assert_eq!(ControllerKind::Free.name(), "none");
     /// ```
     pub fn name(self) -> &'static str {
         match self {
@@ -44,7 +51,19 @@ impl ControllerKind {
             ControllerKind::Pid => "pid",
             ControllerKind::PdGravity => "pd-gravity",
             ControllerKind::ComputedTorque => "computed-torque",
+            ControllerKind::Free => "none",
         }
+    }
+    /// Whether the law is an independent-joint one (PD, PID, PD + gravity), whose gains come
+    /// from an inertia per joint.
+    ///
+    /// ```
+    /// use denoc::simulate::ControllerKind;
+    /// assert!(ControllerKind::Pid.is_independent_joint());
+    /// assert!(!ControllerKind::ComputedTorque.is_independent_joint());
+    /// ```
+    pub fn is_independent_joint(self) -> bool {
+        matches!(self, ControllerKind::Pd | ControllerKind::Pid | ControllerKind::PdGravity)
     }
 }
 
@@ -65,7 +84,7 @@ impl TrajectoryKind {
     /// The name used on the command line.
     ///
     /// ```
-    /// assert_eq!(denoc::report::TrajectoryKind::Trapezoidal.name(), "trapezoidal");
+    /// assert_eq!(denoc::simulate::TrajectoryKind::Trapezoidal.name(), "trapezoidal");
     /// ```
     pub fn name(self) -> &'static str {
         match self {
@@ -99,7 +118,7 @@ pub struct Scenario {
     pub controller: ControllerKind,
     /// Reference trajectory.
     pub trajectory: TrajectoryKind,
-    /// Start of a quintic or trapezoidal move (default: the demo's start).
+    /// Start of a quintic or trapezoidal move, or of free motion (default: the demo's start).
     pub from: Option<Vec<f64>>,
     /// Goal of a quintic or trapezoidal move (default: the demo's goal).
     pub to: Option<Vec<f64>>,
@@ -136,16 +155,19 @@ impl Default for Scenario {
     }
 }
 
-/// The reference move of a scenario for `robot`.
+/// The reference move of a scenario for `robot`. For free motion ([`ControllerKind::Free`])
+/// it holds the start for the move time: the arm's displacement from where it was let go is
+/// then its "tracking error".
 ///
 /// # Errors
-/// [`Error::Unsupported`] for `from`/`to` with the demo trajectory (it has its own ends);
-/// [`Error::DimensionMismatch`] / [`Error::NonFinite`] for bad end vectors; a move time that
-/// is not positive.
+/// [`Error::Conflict`] for `from`/`to` with the demo trajectory under a controller (it has its
+/// own ends), and for a goal or a trajectory other than the demo with free motion;
+/// [`Error::DimensionMismatch`] / [`Error::NonFinite`] for bad end vectors (`what`
+/// [`setting::START`] or [`setting::GOAL`]); [`Error::InvalidOption`] for a move time that is
+/// not positive.
 ///
 /// ```
-/// use denoc::report::{reference, Scenario, TrajectoryKind};
-/// use denoc::simulate::ReferenceTrajectory;
+/// use denoc::simulate::{reference, ReferenceTrajectory, Scenario, TrajectoryKind};
 /// let robot = denoc::model::bundled("planar-2r").unwrap();
 /// let s = Scenario { trajectory: TrajectoryKind::Trapezoidal, to: Some(vec![1.0, 0.0]), move_time: 3.0, ..Default::default() };
 /// let m = reference(&robot, &s).unwrap();
@@ -154,23 +176,45 @@ impl Default for Scenario {
 /// ```
 pub fn reference(robot: &Robot, scenario: &Scenario) -> Result<PointToPoint> {
     let demo = demo(robot)?;
+    let t = scenario.move_time;
+    if !(t.is_finite() && t > 0.0) {
+        return Err(Error::InvalidOption {
+            what: setting::MOVE_TIME.into(),
+            value: t.to_string(),
+            reason: "must be a positive number of seconds".into(),
+        });
+    }
+    if scenario.controller == ControllerKind::Free {
+        if scenario.to.is_some() {
+            return Err(Error::Conflict {
+                what: "a goal with free motion".into(),
+                reason: "an arm without control goes where gravity takes it; only its start can be set".into(),
+            });
+        }
+        if scenario.trajectory != TrajectoryKind::Demo {
+            return Err(Error::Conflict {
+                what: format!("the {} trajectory with free motion", scenario.trajectory.name()),
+                reason: "an arm without control follows no trajectory".into(),
+            });
+        }
+        let start = scenario.from.as_deref().unwrap_or(demo.start());
+        crate::dynamics::check_vector(robot, setting::START, start)?;
+        return PointToPoint::quintic(start, start, t);
+    }
     if scenario.trajectory == TrajectoryKind::Demo {
         if scenario.from.is_some() || scenario.to.is_some() {
-            return Err(Error::Unsupported(
-                "the demo trajectory has its own start and goal: give --from/--to with --trajectory quintic or trapezoidal"
+            return Err(Error::Conflict {
+                what: "a start or goal with the demo trajectory".into(),
+                reason: "the demo move has its own start and goal; a quintic or trapezoidal trajectory takes them"
                     .into(),
-            ));
+            });
         }
         return Ok(demo);
     }
     let start = scenario.from.as_deref().unwrap_or(demo.start());
     let goal = scenario.to.as_deref().unwrap_or(demo.goal());
-    crate::dynamics::check_vector(robot, "start of the move (--from)", start)?;
-    crate::dynamics::check_vector(robot, "goal of the move (--to)", goal)?;
-    let t = scenario.move_time;
-    if !(t.is_finite() && t > 0.0) {
-        return Err(Error::Unsupported(format!("the move time must be positive (s), got {t}")));
-    }
+    crate::dynamics::check_vector(robot, setting::START, start)?;
+    crate::dynamics::check_vector(robot, setting::GOAL, goal)?;
     match scenario.trajectory {
         TrajectoryKind::Trapezoidal => {
             let distance: Vec<f64> = start.iter().zip(goal).map(|(a, b)| (b - a).abs()).collect();
@@ -184,10 +228,20 @@ pub fn reference(robot: &Robot, scenario: &Scenario) -> Result<PointToPoint> {
 
 /// A controller of `kind` for `model`. The independent-joint laws (PD, PID, PD + g) take their
 /// gains from `inertia` (one per joint, typically a mean GIM diagonal) and the bandwidth; the
-/// gravity and computed-torque laws use `model`'s own dynamics.
+/// gravity and computed-torque laws use `model`'s own dynamics; free motion uses neither.
 ///
 /// # Errors
-/// [`Error::Unsupported`] for ω ≤ 0, ζ < 0 or a bad inertia; [`Error::DimensionMismatch`].
+/// [`Error::InvalidOption`] for ω ≤ 0, ζ < 0 or a bad inertia; [`Error::DimensionMismatch`].
+///
+/// ```
+/// use denoc::simulate::{controller, Bandwidth, ControllerKind};
+/// let robot = denoc::model::bundled("planar-2r").unwrap();
+/// let pd = controller(&robot, ControllerKind::Pd, &[1.0, 0.5], Bandwidth::default()).unwrap();
+/// assert_eq!(pd.name(), "pd");
+/// let slow = Bandwidth { omega: 0.0, zeta: 1.0 };
+/// let err = controller(&robot, ControllerKind::Pd, &[1.0, 0.5], slow).err().unwrap();
+/// assert!(matches!(err, denoc::Error::InvalidOption { ref what, .. } if what == denoc::simulate::setting::OMEGA));
+/// ```
 pub fn controller(
     model: &Robot,
     kind: ControllerKind,
@@ -202,6 +256,7 @@ pub fn controller(
             Box::new(GravityCompensatedPd::new(model.clone(), PdGains::from_inertia(inertia, w, z)?)?)
         }
         ControllerKind::ComputedTorque => Box::new(ComputedTorque::new(model.clone(), w, z)?),
+        ControllerKind::Free => Box::new(ZeroTorque),
     })
 }
 
@@ -214,6 +269,9 @@ pub struct Outcome {
     pub metrics: TrackingMetrics,
     /// Share of each joint's torque caused by coupling ([`crate::simulate::coupling_share`]).
     pub coupling_share: Vec<f64>,
+    /// For free motion ([`ControllerKind::Free`]), how far the mechanical energy wandered
+    /// ([`energy_drift`]); `None` under control, where the controller does work on the arm.
+    pub energy_drift: Option<EnergyDrift>,
 }
 
 /// Simulate `plant` under `scenario`, with independent-joint gains from the mean GIM diagonal
@@ -226,7 +284,18 @@ pub struct Outcome {
 /// [`Error::DimensionMismatch`] when `gains_from` has another number of joints.
 ///
 /// ```
-/// use denoc::report::{run, Scenario};
+/// use denoc::simulate::{run, ControllerKind, Method, Scenario};
+/// // the planar 2R arm let go at rest, under RK4 in 1 ms steps: a pendulum that keeps its energy
+/// let robot = denoc::model::bundled("planar-2r").unwrap();
+/// let free = Scenario { controller: ControllerKind::Free, method: Method::Rk4 { step: 1e-3 }, ..Default::default() };
+/// let out = run(&robot, &robot, &free, &mut |_| {}).unwrap();
+/// assert!(out.metrics.peak_torque.iter().all(|t| *t == 0.0));
+/// let drift = out.energy_drift.unwrap();
+/// assert!(drift.peak_kinetic > 1.0 && drift.relative < 1e-6);
+/// ```
+///
+/// ```
+/// use denoc::simulate::{run, Scenario};
 /// let robot = denoc::model::bundled("saha2006-fig3").unwrap();
 /// let s = Scenario { duration: Some(1.0), ..Default::default() };
 /// let out = run(&robot, &robot, &s, &mut |_| {}).unwrap();
@@ -242,16 +311,22 @@ pub fn run(plant: &Robot, gains_from: &Robot, scenario: &Scenario, progress: &mu
         });
     }
     let reference = reference(plant, scenario)?;
-    let inertia = mean_gim_diagonal(gains_from, GAIN_SAMPLES, GAIN_SEED)?;
-    let mut control = controller(plant, scenario.controller, &inertia, scenario.bandwidth)?;
     let options = SimulationOptions {
         duration: scenario.duration.unwrap_or(reference.duration() + SETTLE_TIME),
         method: scenario.method,
         output_step: scenario.output_step,
-        torque_limits: if scenario.torque_limits { simulate::torque_limits(plant) } else { None },
+        torque_limits: if scenario.torque_limits { torque_limits(plant) } else { None },
     };
+    // the size checks before the mean GIM's 2000 configurations
+    options.check(plant.dof())?;
+    let inertia = if scenario.controller.is_independent_joint() {
+        mean_gim_diagonal(gains_from, GAIN_SAMPLES, GAIN_SEED)?
+    } else {
+        vec![0.0; plant.dof()]
+    };
+    let mut control = controller(plant, scenario.controller, &inertia, scenario.bandwidth)?;
     let qd0 = vec![0.0; plant.dof()];
-    let trajectory = simulate::simulate_with_progress(
+    let trajectory = simulate_with_progress(
         plant,
         control.as_mut(),
         &reference,
@@ -262,7 +337,11 @@ pub fn run(plant: &Robot, gains_from: &Robot, scenario: &Scenario, progress: &mu
     )?;
     let metrics = tracking(&trajectory);
     let coupling_share = coupling_share(plant, &trajectory)?;
-    Ok(Outcome { trajectory, metrics, coupling_share })
+    let energy_drift = match scenario.controller {
+        ControllerKind::Free => Some(energy_drift(plant, &trajectory)?),
+        _ => None,
+    };
+    Ok(Outcome { trajectory, metrics, coupling_share, energy_drift })
 }
 
 #[cfg(test)]
@@ -299,7 +378,7 @@ mod tests {
         };
         let m = reference(&robot, &s).unwrap();
         match &m.profiles()[0] {
-            crate::simulate::Profile::Trapezoidal(p) => {
+            super::super::Profile::Trapezoidal(p) => {
                 assert!((p.blend_time() - 1.0).abs() < 1e-9);
                 assert!((p.cruise_velocity() - 0.45).abs() < 1e-9);
             }
@@ -310,15 +389,37 @@ mod tests {
     #[test]
     fn bad_scenarios_are_refused_with_reasons() {
         let robot = crate::model::bundled("planar-2r").unwrap();
-        let demo_with_goal = Scenario { to: Some(vec![0.0, 0.0]), ..Default::default() };
-        assert!(reference(&robot, &demo_with_goal).unwrap_err().to_string().contains("--trajectory quintic"));
+        let conflict = |s: &Scenario| matches!(reference(&robot, s), Err(Error::Conflict { .. }));
+        assert!(conflict(&Scenario { to: Some(vec![0.0, 0.0]), ..Default::default() }));
+        let free = Scenario { controller: ControllerKind::Free, ..Default::default() };
+        assert!(conflict(&Scenario { to: Some(vec![0.0, 0.0]), ..free.clone() }));
+        assert!(conflict(&Scenario { trajectory: TrajectoryKind::Quintic, ..free.clone() }));
+        assert!(reference(&robot, &Scenario { from: Some(vec![0.1, 0.2]), ..free }).is_ok());
         let short = Scenario { trajectory: TrajectoryKind::Quintic, to: Some(vec![0.0]), ..Default::default() };
-        assert!(matches!(reference(&robot, &short), Err(Error::DimensionMismatch { .. })));
+        assert!(matches!(reference(&robot, &short), Err(Error::DimensionMismatch { ref what, .. }) if what == setting::GOAL));
+        let option = |r: Result<Outcome>, name: &str| matches!(r, Err(Error::InvalidOption { ref what, .. }) if what == name);
         let no_time = Scenario { trajectory: TrajectoryKind::Quintic, move_time: 0.0, ..Default::default() };
-        assert!(reference(&robot, &no_time).is_err());
+        assert!(option(run(&robot, &robot, &no_time, &mut |_| {}), setting::MOVE_TIME));
         let slow = Scenario { bandwidth: Bandwidth { omega: 0.0, zeta: 1.0 }, ..Default::default() };
-        assert!(run(&robot, &robot, &slow, &mut |_| {}).is_err());
+        assert!(option(run(&robot, &robot, &slow, &mut |_| {}), setting::OMEGA));
+        let long_step = Scenario { duration: Some(1.0), method: Method::Rk4 { step: 2.0 }, ..Default::default() };
+        assert!(option(run(&robot, &robot, &long_step, &mut |_| {}), setting::RK4_STEP));
         let other = crate::model::bundled("saha2006-fig3").unwrap();
-        assert!(run(&robot, &other, &Scenario::default(), &mut |_| {}).is_err());
+        assert!(matches!(run(&robot, &other, &Scenario::default(), &mut |_| {}), Err(Error::DimensionMismatch { .. })));
+    }
+
+    #[test]
+    fn free_motion_holds_the_start_as_its_reference_and_measures_the_energy() {
+        let robot = crate::model::bundled("saha2006-fig3").unwrap();
+        let free = Scenario { controller: ControllerKind::Free, from: Some(vec![0.0, 1.0, 0.5]), ..Default::default() };
+        let out = run(&robot, &robot, &free, &mut |_| {}).unwrap();
+        assert_eq!(out.trajectory.controller, "none");
+        assert!(out.trajectory.q_ref.rows().all(|q| q == [0.0, 1.0, 0.5]));
+        // it fell: the displacement from the start is the "error"
+        assert!(out.metrics.peak_error[1] > 0.1, "{:?}", out.metrics.peak_error);
+        let drift = out.energy_drift.unwrap();
+        assert!(drift.peak_kinetic > 0.1 && drift.relative < 1e-6, "{drift:?}");
+        let controlled = run(&robot, &robot, &Scenario::default(), &mut |_| {}).unwrap();
+        assert!(controlled.energy_drift.is_none());
     }
 }

@@ -157,8 +157,23 @@ fn bad_simulate_options_exit_2_with_a_message_and_write_nothing() {
     let cases: Vec<(Vec<&str>, &str)> = vec![
         (vec!["--controller", "lqr"], "invalid value 'lqr'"),
         (vec!["--trajectory", "spline"], "invalid value 'spline'"),
-        (vec!["--to", "1,2,3"], "--trajectory quintic or trapezoidal"),
-        (vec!["--trajectory", "quintic", "--to", "1,2"], "goal of the move (--to): expected 3 values"),
+        (vec!["--to", "1,2,3"], "--from/--to with --trajectory demo"),
+        (vec!["--to", "1,2,3"], "give --trajectory quintic or trapezoidal"),
+        (vec!["--trajectory", "quintic", "--to", "1,2"], "--to: expected 3 values"),
+        (vec!["--trajectory", "quintic", "--from", "1,2"], "--from: expected 3 values"),
+        (vec!["--controller", "none", "--to", "1,2,3"], "--to with --controller none"),
+        (vec!["--controller", "none", "--trajectory", "quintic"], "--trajectory with --controller none"),
+        (vec!["--controller", "none", "--from", "1,2"], "--from: expected 3 values"),
+        // an RK4 step longer than the run, too many RK4 steps, a record too large for memory
+        (vec!["--integrator", "rk4", "--step", "5", "--duration", "1"], "--step = 5: longer than the run (1 s)"),
+        (
+            vec!["--integrator", "rk4", "--step", "1e-9", "--duration", "100"],
+            "100000000000 steps is more than the limit of 10000000 steps; give a longer --step, or --integrator dopri5",
+        ),
+        (
+            vec!["--duration", "100", "--output-step", "1e-6"],
+            "is more than the limit of 268435456 bytes; give a larger --output-step or a shorter --duration",
+        ),
         (vec!["--trajectory", "quintic", "--from", "1,x,2"], "value 2 ('x') is not a number"),
         (vec!["--step", "0.01"], "--integrator rk4"),
         (vec!["--integrator", "rk4", "--rtol", "1e-6"], "with --integrator rk4 give --step"),
@@ -181,6 +196,37 @@ fn bad_simulate_options_exit_2_with_a_message_and_write_nothing() {
     let run = denoc(["simulate", "no-such-arm"]).expect_code(2);
     assert!(run.stderr.contains("unknown model 'no-such-arm'"), "{}", run.stderr);
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0, "a file was left behind");
+}
+
+#[test]
+fn free_motion_prints_its_energy_drift_in_text_and_json() {
+    let args = ["simulate", "saha2006-fig3", "--controller", "none", "--from", "0,1,0.5", "--integrator", "rk4"];
+    let text = denoc(args).expect_code(0).stdout;
+    assert!(text.contains("free motion (zero torque), 2.5 s simulated, 251 samples"), "{text}");
+    assert!(
+        text.contains("peak displacement") && text.contains("Energy drift max |E - E(0)| / peak kinetic energy"),
+        "{text}"
+    );
+    assert!(!text.contains("coupling share"), "{text}");
+    let mut json_args = args.to_vec();
+    json_args.push("--json");
+    let summary = denoc(&json_args).expect_code(0).json();
+    assert_eq!(summary["controller"], "none");
+    assert_eq!(summary["trajectory"], Value::Null);
+    assert!(vector(&summary["peak_torque"]).iter().all(|t| *t == 0.0));
+    let drift = &summary["energy_drift"];
+    let (relative, peak) = (drift["relative"].as_f64().unwrap(), drift["peak_kinetic"].as_f64().unwrap());
+    // RK4 at its 1 ms default step over 2.5 s: the drift is integration error only (measured
+    // 2.0e-8 of the peak kinetic energy of 8.2 J)
+    assert!(peak > 0.1 && relative > 0.0 && relative < 1e-7, "{drift}");
+    assert!(close(drift["max_abs"].as_f64().unwrap() / peak, relative), "{drift}");
+    // the text prints the same drift, to its 6 significant digits
+    let line = text.lines().find(|l| l.starts_with("Energy drift")).unwrap();
+    let printed: f64 = line.split(": ").nth(1).and_then(|r| r.split(' ').next()).unwrap().parse().unwrap();
+    assert!((printed - relative).abs() <= 1e-5 * relative, "{line} vs {relative}");
+    // under control there is no energy drift
+    let controlled = denoc(["simulate", "planar-2r", "--duration", "0.5", "--json"]).expect_code(0).json();
+    assert_eq!(controlled["energy_drift"], Value::Null);
 }
 
 #[test]

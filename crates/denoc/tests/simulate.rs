@@ -3,12 +3,13 @@
 
 use denoc::model::{self, samples, Limits};
 use denoc::simulate::{
-    self, coupling_share, demo, energy_drift, gim_diagonal, mean_gim_diagonal, simulate, tracking, ComputedTorque,
-    EventKind, GravityCompensatedPd, Method, Pd, PdGains, Pid, PidGains, PointToPoint, ProfilePoint, Quintic,
-    Reference, ReferenceTrajectory, Setpoint, SimulationOptions, Tolerances, Trajectory, Trapezoidal, ZeroTorque,
+    self, coupling_share, demo, energy_drift, gim_diagonal, mean_gim_diagonal, setting, simulate, tracking,
+    ComputedTorque, ControllerKind, EventKind, GravityCompensatedPd, Method, Pd, PdGains, Pid, PidGains, PointToPoint,
+    ProfilePoint, Quintic, Reference, ReferenceTrajectory, Scenario, Setpoint, SimulationOptions, StopCause,
+    Tolerances, Trajectory, Trapezoidal, ZeroTorque, MAX_RECORD_BYTES, MAX_RK4_STEPS,
 };
 use denoc::spatial::Vec3;
-use denoc::Robot;
+use denoc::{Error, Robot};
 
 /// Energy drift allowed in free motion over 10 s, relative to the peak kinetic energy.
 const ENERGY_RTOL: f64 = 1e-8;
@@ -99,6 +100,39 @@ fn energy_is_not_conserved_by_a_loose_integration() {
     let run = free_motion(&robot, q0, qd0, 10.0, Method::Rk4 { step: 0.05 });
     let drift = energy_drift(&robot, &run).unwrap();
     assert!(drift.relative > 1e3 * ENERGY_RTOL, "coarse RK4 drift only {:e}", drift.relative);
+}
+
+/// Energy drift allowed for free motion under RK4 with a 1 ms step over 5 s, relative to the
+/// peak kinetic energy.
+const RK4_ENERGY_RTOL: f64 = 1e-8;
+
+#[test]
+fn free_motion_under_rk4_keeps_its_energy_and_drifts_more_with_a_longer_step() {
+    // `--controller none`: let go at rest at the demo's start, gravity only
+    for name in ["planar-2r", "saha2006-fig3"] {
+        let robot = model::bundled(name).unwrap();
+        let drift = |step: f64| {
+            let free = Scenario {
+                controller: ControllerKind::Free,
+                method: Method::Rk4 { step },
+                duration: Some(5.0),
+                ..Default::default()
+            };
+            simulate::run(&robot, &robot, &free, &mut |_| {}).unwrap().energy_drift.unwrap()
+        };
+        let drifts: Vec<_> = [1e-3, 4e-3, 1.6e-2].into_iter().map(drift).collect();
+        let relative: Vec<f64> = drifts.iter().map(|d| d.relative).collect();
+        eprintln!(
+            "{name}, free motion under RK4, h = 1, 4, 16 ms: drift {relative:?} (peak T {:.3} J)",
+            drifts[0].peak_kinetic
+        );
+        assert!(drifts[0].peak_kinetic > 0.1, "{name}: the arm must swing ({} J)", drifts[0].peak_kinetic);
+        assert!(relative[0] < RK4_ENERGY_RTOL, "{name}: drift {:e} at 1 ms", relative[0]);
+        // a fourth-order method: 4× the step, at least 4³× the drift (measured: 200× to 720×)
+        for w in relative.windows(2) {
+            assert!(w[1] > 64.0 * w[0], "{name}: drift {:e} → {:e} when the step grew 4×", w[0], w[1]);
+        }
+    }
 }
 
 #[test]
@@ -508,8 +542,56 @@ fn bad_inputs_are_errors_not_panics() {
     let mut other = Pd::new(PdGains::from_inertia(&[1.0; 3], 1.0, 1.0).unwrap(), 3).unwrap();
     let err = simulate(&robot, &mut other, &set, &[0.0; 2], &[0.0; 2], &ok).unwrap_err();
     assert!(err.to_string().contains("expected 3"), "{err}");
+    assert!(matches!(err, Error::SimulationStopped { cause: StopCause::Dynamics(_), time } if time == 0.0), "{err}");
     // gains and profiles
-    assert!(PdGains::from_inertia(&[1.0], -1.0, 1.0).is_err());
-    assert!(Quintic::rest_to_rest(0.0, 1.0, 0.0).is_err());
-    assert!(PointToPoint::quintic(&[0.0], &[1.0, 2.0], 1.0).is_err());
+    let option =
+        |r: Result<(), Error>, name: &str| matches!(r, Err(Error::InvalidOption { ref what, .. }) if what == name);
+    assert!(option(PdGains::from_inertia(&[1.0], -1.0, 1.0).map(drop), setting::OMEGA));
+    assert!(option(PdGains::from_inertia(&[1.0], 1.0, f64::NAN).map(drop), setting::ZETA));
+    assert!(matches!(Quintic::rest_to_rest(0.0, 1.0, 0.0), Err(Error::InvalidOption { .. })));
+    assert!(matches!(PointToPoint::quintic(&[0.0], &[1.0, 2.0], 1.0), Err(Error::DimensionMismatch { .. })));
+    // settings, each by name
+    let check = |options: SimulationOptions| run(&[0.0; 2], &set, &options).map(drop);
+    assert!(option(check(SimulationOptions { duration: -1.0, ..ok.clone() }), setting::DURATION));
+    assert!(option(check(SimulationOptions { output_step: f64::INFINITY, ..ok.clone() }), setting::OUTPUT_STEP));
+    assert!(option(check(SimulationOptions { method: Method::Rk4 { step: 0.0 }, ..ok.clone() }), setting::RK4_STEP));
+    let loose = Method::DormandPrince(Tolerances::new(1e-6, -1.0));
+    assert!(option(check(SimulationOptions { method: loose, ..ok.clone() }), setting::ABSOLUTE_TOLERANCE));
+}
+
+#[test]
+fn runs_too_long_or_too_large_are_refused_before_they_start() {
+    let robot = model::bundled("puma560").unwrap();
+    let hold = Setpoint::new(vec![0.0; 6]);
+    let attempt = |options: &SimulationOptions| simulate(&robot, &mut ZeroTorque, &hold, &[0.0; 6], &[0.0; 6], options);
+    // an RK4 step longer than the run would give one step and a wrong answer
+    let long = SimulationOptions { duration: 0.5, method: Method::Rk4 { step: 1.0 }, ..Default::default() };
+    assert!(matches!(attempt(&long), Err(Error::InvalidOption { ref what, .. }) if what == setting::RK4_STEP));
+    // an hour in nanosecond RK4 steps: 3.6e12 steps
+    let tiny = SimulationOptions {
+        duration: 3600.0,
+        method: Method::Rk4 { step: 1e-9 },
+        output_step: 10.0,
+        ..Default::default()
+    };
+    let started = std::time::Instant::now();
+    let err = attempt(&tiny).unwrap_err();
+    assert!(started.elapsed().as_secs_f64() < 1.0, "refused only after {:?}", started.elapsed());
+    assert!(
+        matches!(err, Error::TooLarge { size, limit, unit: "steps", .. } if size == 3_600_000_000_000 && limit == MAX_RK4_STEPS),
+        "{err}"
+    );
+    // 100 s sampled every 10 µs: 10⁷ samples of 43 channels (3.4 GB)
+    let dense = SimulationOptions { duration: 100.0, output_step: 1e-5, ..Default::default() };
+    let err = attempt(&dense).unwrap_err();
+    assert!(
+        matches!(err, Error::TooLarge { size, limit, unit: "bytes", .. } if size > 3_000_000_000 && size < 4_000_000_000 && limit == MAX_RECORD_BYTES),
+        "{err}"
+    );
+    // the message says the size and the limit, and no flag of the CLI
+    let text = err.to_string();
+    assert!(text.contains(&MAX_RECORD_BYTES.to_string()) && !text.contains("--"), "{text}");
+    // a run of ordinary size goes ahead
+    let fine = SimulationOptions { duration: 0.2, output_step: 1e-3, ..Default::default() };
+    assert_eq!(attempt(&fine).unwrap().len(), 201);
 }

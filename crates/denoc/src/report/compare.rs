@@ -239,12 +239,17 @@ mod tests {
         assert_eq!(changed, [false, true, true]);
         let puma = crate::model::bundled("puma560").unwrap();
         let conflict = |r: Result<()>| matches!(r, Err(Error::Conflict { .. }));
-        assert!(matches!(link_changes(&original, &puma), Err(Error::Conflict { ref what, .. }) if what.contains("3 joints")));
+        assert!(
+            matches!(link_changes(&original, &puma), Err(Error::Conflict { ref what, .. }) if what.contains("3 joints"))
+        );
         let scara = crate::model::bundled("scara").unwrap();
         let stanford = crate::model::bundled("stanford").unwrap();
         assert!(conflict(check_comparable(&scara, &crate::model::bundled("planar-3r").unwrap())));
         assert!(conflict(check_comparable(&stanford, &crate::model::bundled("puma560").unwrap()))); // joint 3 kind
-        assert!(matches!(compare_tracking(&[], ControllerKind::Pd, Bandwidth::default()), Err(Error::InvalidOption { .. })));
+        assert!(matches!(
+            compare_tracking(&[], ControllerKind::Pd, Bandwidth::default()),
+            Err(Error::InvalidOption { .. })
+        ));
         for law in [ControllerKind::ComputedTorque, ControllerKind::Free] {
             assert!(matches!(compare_tracking(&[&original], law, Bandwidth::default()), Err(Error::Conflict { .. })));
         }

@@ -131,18 +131,31 @@ impl ReportOptions {
                 });
             }
             if count > limit {
-                return Err(Error::TooLarge { what: what.into(), size: count as u64, limit: limit as u64, unit, hint: None });
+                return Err(Error::TooLarge {
+                    what: what.into(),
+                    size: count as u64,
+                    limit: limit as u64,
+                    unit,
+                    hint: None,
+                });
             }
         }
         let test = &self.step_test;
-        let options =
-            SimulationOptions { duration: test.duration, method: test.method, output_step: test.output_step, torque_limits: None };
+        let options = SimulationOptions {
+            duration: test.duration,
+            method: test.method,
+            output_step: test.output_step,
+            torque_limits: None,
+        };
         options.check(dof)?;
         let runs = (dof * self.step_configurations) as f64;
         let bytes = runs * (test.duration / test.output_step + 2.0) * 8.0;
         if bytes > MAX_RECORD_BYTES as f64 {
             return Err(Error::TooLarge {
-                what: format!("the step responses ({runs} runs of {} s sampled every {} s)", test.duration, test.output_step),
+                what: format!(
+                    "the step responses ({runs} runs of {} s sampled every {} s)",
+                    test.duration, test.output_step
+                ),
                 size: bytes as u64,
                 limit: MAX_RECORD_BYTES,
                 unit: "bytes",

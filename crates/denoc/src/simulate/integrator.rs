@@ -178,7 +178,9 @@ impl Method {
             return Err(Error::InvalidOption {
                 what: setting::RK4_STEP.into(),
                 value: step.to_string(),
-                reason: format!("longer than the run ({span} s); a fixed step must divide the run into at least one step"),
+                reason: format!(
+                    "longer than the run ({span} s); a fixed step must divide the run into at least one step"
+                ),
             });
         }
         let steps = rk4_steps(span, step);
@@ -195,9 +197,13 @@ impl Method {
     }
 }
 
-/// The number of RK4 steps of length ≤ `step` that cover `span` (at least one).
+/// The number of RK4 steps of length ≤ `step` that cover `span` (at least one); a ratio
+/// within rounding (10⁻¹² relative) of a whole number is that number.
 fn rk4_steps(span: f64, step: f64) -> f64 {
-    ((span / step) * (1.0 - 1e-12)).ceil().max(1.0)
+    let ratio = span / step;
+    let whole = ratio.round();
+    let steps = if (ratio - whole).abs() <= 1e-12 * whole { whole } else { ratio.ceil() };
+    steps.max(1.0)
 }
 
 /// Work done by one integration.
@@ -628,9 +634,7 @@ mod tests {
     fn bad_settings_are_refused() {
         let mut x = [1.0, 0.0];
         let run = |method: &Method, x: &mut [f64]| integrate(&mut Oscillator, method, 0.0, 1.0, x, |_, _| Ok(()));
-        let is_option = |r: Result<IntegrationStats>, name: &str| {
-            matches!(r, Err(Error::InvalidOption { ref what, .. }) if what == name)
-        };
+        let is_option = |r: Result<IntegrationStats>, name: &str| matches!(r, Err(Error::InvalidOption { ref what, .. }) if what == name);
         assert!(is_option(run(&Method::Rk4 { step: 0.0 }, &mut x), setting::RK4_STEP));
         let nan = Method::DormandPrince(Tolerances::new(f64::NAN, 1e-9));
         assert!(is_option(run(&nan, &mut x), setting::RELATIVE_TOLERANCE));

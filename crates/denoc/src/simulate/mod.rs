@@ -161,7 +161,12 @@ impl SimulationOptions {
         let bytes = (self.duration / self.output_step + 2.0) * (1 + 7 * n) as f64 * 8.0;
         if bytes > MAX_RECORD_BYTES as f64 {
             return Err(Error::TooLarge {
-                what: format!("the record of {} s sampled every {} s ({} channels)", self.duration, self.output_step, 1 + 7 * n),
+                what: format!(
+                    "the record of {} s sampled every {} s ({} channels)",
+                    self.duration,
+                    self.output_step,
+                    1 + 7 * n
+                ),
                 size: bytes.min(u64::MAX as f64) as u64,
                 limit: MAX_RECORD_BYTES,
                 unit: "bytes",

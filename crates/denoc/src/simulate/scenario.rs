@@ -326,15 +326,8 @@ pub fn run(plant: &Robot, gains_from: &Robot, scenario: &Scenario, progress: &mu
     };
     let mut control = controller(plant, scenario.controller, &inertia, scenario.bandwidth)?;
     let qd0 = vec![0.0; plant.dof()];
-    let trajectory = simulate_with_progress(
-        plant,
-        control.as_mut(),
-        &reference,
-        reference.start(),
-        &qd0,
-        &options,
-        progress,
-    )?;
+    let trajectory =
+        simulate_with_progress(plant, control.as_mut(), &reference, reference.start(), &qd0, &options, progress)?;
     let metrics = tracking(&trajectory);
     let coupling_share = coupling_share(plant, &trajectory)?;
     let energy_drift = match scenario.controller {
@@ -396,8 +389,11 @@ mod tests {
         assert!(conflict(&Scenario { trajectory: TrajectoryKind::Quintic, ..free.clone() }));
         assert!(reference(&robot, &Scenario { from: Some(vec![0.1, 0.2]), ..free }).is_ok());
         let short = Scenario { trajectory: TrajectoryKind::Quintic, to: Some(vec![0.0]), ..Default::default() };
-        assert!(matches!(reference(&robot, &short), Err(Error::DimensionMismatch { ref what, .. }) if what == setting::GOAL));
-        let option = |r: Result<Outcome>, name: &str| matches!(r, Err(Error::InvalidOption { ref what, .. }) if what == name);
+        assert!(
+            matches!(reference(&robot, &short), Err(Error::DimensionMismatch { ref what, .. }) if what == setting::GOAL)
+        );
+        let option =
+            |r: Result<Outcome>, name: &str| matches!(r, Err(Error::InvalidOption { ref what, .. }) if what == name);
         let no_time = Scenario { trajectory: TrajectoryKind::Quintic, move_time: 0.0, ..Default::default() };
         assert!(option(run(&robot, &robot, &no_time, &mut |_| {}), setting::MOVE_TIME));
         let slow = Scenario { bandwidth: Bandwidth { omega: 0.0, zeta: 1.0 }, ..Default::default() };

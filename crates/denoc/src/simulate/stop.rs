@@ -28,7 +28,9 @@ pub enum StopCause {
     },
     /// The adaptive step size fell to the resolution of the time: the dynamics are too stiff
     /// or not smooth there for the tolerances asked.
-    #[error("the step size fell to {step:e} s: the dynamics are too stiff or not smooth here for the tolerances asked")]
+    #[error(
+        "the step size fell to {step:e} s: the dynamics are too stiff or not smooth here for the tolerances asked"
+    )]
     StepUnderflow {
         /// The step it fell to (s).
         step: f64,

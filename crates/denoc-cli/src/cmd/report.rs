@@ -65,16 +65,19 @@ fn check_extension(path: &Path) -> anyhow::Result<()> {
     }
 }
 
-/// A library error in the words of this command: the bandwidth settings named by their flags
-/// (the report's other settings are not options of the command, so their errors stay as the
-/// library words them).
+/// A library error in the words of this command: the bandwidth settings named by their flags.
+/// The report's sample counts and step test are not options of this command, so the library's
+/// advice on them (a larger output step, fewer configurations) is dropped rather than shown
+/// as if it could be followed here.
 fn in_flags(mut e: Error) -> anyhow::Error {
-    if let Error::InvalidOption { what, .. } = &mut e {
-        match what.as_str() {
+    match &mut e {
+        Error::InvalidOption { what, .. } => match what.as_str() {
             setting::OMEGA => *what = "--omega".into(),
             setting::ZETA => *what = "--zeta".into(),
             _ => {}
-        }
+        },
+        Error::TooLarge { hint, .. } => *hint = None,
+        _ => {}
     }
     e.into()
 }

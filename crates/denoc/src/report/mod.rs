@@ -166,7 +166,11 @@ impl ReportOptions {
             let steps = runs * (test.duration / step).ceil();
             if steps > MAX_RK4_STEPS as f64 {
                 return Err(Error::TooLarge {
-                    what: format!("the step responses ({runs} RK4 runs of {} s in steps of {step} s)", test.duration),
+                    what: format!(
+                        "the step responses ({runs} RK4 runs of {} s in steps of {} s)",
+                        crate::text::round_trip(test.duration),
+                        crate::text::round_trip(step)
+                    ),
                     size: steps.min(u64::MAX as f64) as u64,
                     limit: MAX_RK4_STEPS,
                     unit: "steps",

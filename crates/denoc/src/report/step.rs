@@ -6,6 +6,7 @@
 
 use crate::simulate::{self, Controller, GravityCompensatedPd, Method, Pd, PdGains, Setpoint, SimulationOptions};
 use crate::spatial::JointKind;
+use crate::text::round_trip;
 use crate::{Error, Result, Robot};
 
 /// Settings of [`step_spread`].
@@ -109,7 +110,7 @@ pub fn step_spread(robot: &Robot, gains: &PdGains, configurations: &[Vec<f64>], 
         if !(step.is_finite() && step > 0.0) {
             return Err(Error::InvalidOption {
                 what: format!("{what} of the step-response test"),
-                value: step.to_string(),
+                value: round_trip(step),
                 reason: "must be a positive number (rad or m)".into(),
             });
         }

@@ -10,6 +10,7 @@
 use super::setting;
 use super::trajectory::Reference;
 use crate::dynamics::{self, Workspace};
+use crate::text::round_trip;
 use crate::{Error, Result, Robot};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -42,7 +43,7 @@ fn check_gains(what: &str, gains: &[f64]) -> Result<()> {
         None => Ok(()),
         Some(i) => Err(Error::InvalidOption {
             what: format!("{what} of joint {}", i + 1),
-            value: gains[i].to_string(),
+            value: round_trip(gains[i]),
             reason: "must be finite and not negative".into(),
         }),
     }
@@ -52,14 +53,14 @@ fn check_bandwidth(omega: f64, zeta: f64) -> Result<()> {
     if !(omega.is_finite() && omega > 0.0) {
         return Err(Error::InvalidOption {
             what: setting::OMEGA.into(),
-            value: omega.to_string(),
+            value: round_trip(omega),
             reason: "must be a positive number of rad/s".into(),
         });
     }
     if !(zeta.is_finite() && zeta >= 0.0) {
         return Err(Error::InvalidOption {
             what: setting::ZETA.into(),
-            value: zeta.to_string(),
+            value: round_trip(zeta),
             reason: "must be finite and not negative".into(),
         });
     }

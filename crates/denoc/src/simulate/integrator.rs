@@ -18,6 +18,7 @@
 
 use super::setting;
 use super::StopCause;
+use crate::text::round_trip;
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
 
@@ -131,7 +132,7 @@ impl Method {
         let bad = |what: &str, v: f64| {
             Err(Error::InvalidOption {
                 what: what.into(),
-                value: v.to_string(),
+                value: round_trip(v),
                 reason: "must be a positive number".into(),
             })
         };
@@ -177,16 +178,17 @@ impl Method {
         if span > 0.0 && step > span {
             return Err(Error::InvalidOption {
                 what: setting::RK4_STEP.into(),
-                value: step.to_string(),
+                value: round_trip(step),
                 reason: format!(
-                    "longer than the run ({span} s); a fixed step must divide the run into at least one step"
+                    "longer than the run ({} s); a fixed step must divide the run into at least one step",
+                    round_trip(span)
                 ),
             });
         }
         let steps = rk4_steps(span, step);
         if steps > MAX_RK4_STEPS as f64 {
             return Err(Error::TooLarge {
-                what: format!("RK4 integration of {span} s in steps of {step} s"),
+                what: format!("RK4 integration of {} s in steps of {} s", round_trip(span), round_trip(step)),
                 size: steps.min(u64::MAX as f64) as u64,
                 limit: MAX_RK4_STEPS,
                 unit: "steps",

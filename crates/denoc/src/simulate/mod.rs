@@ -60,6 +60,7 @@ pub use trajectory::{
 };
 
 use crate::dynamics::{self, check_vector, Workspace};
+use crate::text::round_trip;
 use crate::{Error, Result, Robot};
 use serde::{Deserialize, Serialize};
 
@@ -151,7 +152,7 @@ impl SimulationOptions {
             } else {
                 Err(Error::InvalidOption {
                     what: what.into(),
-                    value: v.to_string(),
+                    value: round_trip(v),
                     reason: "must be a positive number of seconds".into(),
                 })
             }
@@ -163,8 +164,8 @@ impl SimulationOptions {
             return Err(Error::TooLarge {
                 what: format!(
                     "the record of {} s sampled every {} s ({} channels)",
-                    self.duration,
-                    self.output_step,
+                    round_trip(self.duration),
+                    round_trip(self.output_step),
                     1 + 7 * n
                 ),
                 size: bytes.min(u64::MAX as f64) as u64,
@@ -185,7 +186,7 @@ impl SimulationOptions {
             if let Some(i) = limits.iter().position(|l| l.is_nan() || *l < 0.0) {
                 return Err(Error::InvalidOption {
                     what: format!("torque limit of joint {}", i + 1),
-                    value: limits[i].to_string(),
+                    value: round_trip(limits[i]),
                     reason: "must not be negative (N·m or N; infinite for none)".into(),
                 });
             }

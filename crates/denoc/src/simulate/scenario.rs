@@ -7,6 +7,7 @@ use super::{
     ComputedTorque, Controller, EnergyDrift, GravityCompensatedPd, Method, Pd, PdGains, Pid, PidGains, PointToPoint,
     ReferenceTrajectory, SimulationOptions, TrackingMetrics, Trajectory, ZeroTorque, DEMO_DURATION,
 };
+use crate::text::round_trip;
 use crate::{Error, Result, Robot};
 use serde::Serialize;
 
@@ -180,7 +181,7 @@ pub fn reference(robot: &Robot, scenario: &Scenario) -> Result<PointToPoint> {
     if !(t.is_finite() && t > 0.0) {
         return Err(Error::InvalidOption {
             what: setting::MOVE_TIME.into(),
-            value: t.to_string(),
+            value: round_trip(t),
             reason: "must be a positive number of seconds".into(),
         });
     }

@@ -4,6 +4,7 @@
 //! A profile runs from t = 0 to its duration T and holds its end point afterwards (and its
 //! start point before 0).
 
+use crate::text::round_trip;
 use crate::{Error, Result, Robot};
 use serde::{Deserialize, Serialize};
 
@@ -67,7 +68,7 @@ fn check_duration(duration: f64) -> Result<()> {
     } else {
         Err(Error::InvalidOption {
             what: "profile duration".into(),
-            value: duration.to_string(),
+            value: round_trip(duration),
             reason: "must be a positive number of seconds".into(),
         })
     }
@@ -234,7 +235,7 @@ impl Trapezoidal {
             if !(v.is_finite() && v > 0.0) {
                 return Err(Error::InvalidOption {
                     what: format!("trapezoidal profile's {what}"),
-                    value: v.to_string(),
+                    value: round_trip(v),
                     reason: "must be a positive number".into(),
                 });
             }

@@ -297,6 +297,25 @@ pub(crate) mod tests {
     }
 
     #[test]
+    fn settings_that_cannot_work_or_would_run_too_long_are_refused_before_any_work() {
+        let fig3 = crate::model::bundled("saha2006-fig3").unwrap();
+        let refused = |options: ReportOptions| build(&fig3, None, &options).err().unwrap();
+        let one = ReportOptions { step_configurations: 1, ..ReportOptions::quick() };
+        assert!(matches!(refused(one), Error::InvalidOption { .. }));
+        let many = ReportOptions { range_samples: MAX_RANGE_SAMPLES + 1, ..ReportOptions::quick() };
+        assert!(matches!(refused(many), Error::TooLarge { size, .. } if size == MAX_RANGE_SAMPLES as u64 + 1));
+        // 3 joints × 1000 configurations × 10⁵ RK4 steps of 10 µs over 1 s
+        let fine = StepTest { duration: 1.0, method: Method::Rk4 { step: 1e-5 }, ..StepTest::default() };
+        let long = ReportOptions { step_test: fine, step_configurations: 1000, ..ReportOptions::quick() };
+        let started = std::time::Instant::now();
+        let err = refused(long);
+        assert!(started.elapsed().as_secs_f64() < 1.0, "refused only after {:?}", started.elapsed());
+        assert!(matches!(err, Error::TooLarge { size: 300_000_000, unit: "steps", .. }), "{err}");
+        let bad_step = StepTest { method: Method::Rk4 { step: 5.0 }, ..StepTest::default() };
+        assert!(matches!(refused(ReportOptions { step_test: bad_step, ..ReportOptions::quick() }), Error::InvalidOption { .. }));
+    }
+
+    #[test]
     fn a_single_arm_page_has_no_change_table_and_refuses_other_arms() {
         let fig3 = crate::model::bundled("saha2006-fig3").unwrap();
         let html = render(&fig3, None, &ReportOptions::quick()).unwrap();

@@ -164,6 +164,7 @@ fn bad_simulate_options_exit_2_with_a_message_and_write_nothing() {
         (vec!["--controller", "none", "--to", "1,2,3"], "--to with --controller none"),
         (vec!["--controller", "none", "--trajectory", "quintic"], "--trajectory with --controller none"),
         (vec!["--controller", "none", "--from", "1,2"], "--from: expected 3 values"),
+        (vec!["--controller", "none", "--from-qd", "1,2"], "--from-qd: expected 3 values"),
         // an RK4 step longer than the run, too many RK4 steps, a record too large for memory
         (vec!["--integrator", "rk4", "--step", "5", "--duration", "1"], "--step = 5: longer than the run (1 s)"),
         (
@@ -224,6 +225,14 @@ fn free_motion_prints_its_energy_drift_in_text_and_json() {
     let line = text.lines().find(|l| l.starts_with("Energy drift")).unwrap();
     let printed: f64 = line.split(": ").nth(1).and_then(|r| r.split(' ').next()).unwrap().parse().unwrap();
     assert!((printed - relative).abs() <= 1e-5 * relative, "{line} vs {relative}");
+    // thrown instead of let go: the record starts with the given velocity
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("thrown.json");
+    let mut thrown = args.to_vec();
+    thrown.extend(["--from-qd", "0.5,-1,2", "--out", arg(&out)]);
+    denoc(&thrown).expect_code(0);
+    let record: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(vector(&record["qd"][0]), [0.5, -1.0, 2.0]);
     // under control there is no energy drift
     let controlled = denoc(["simulate", "planar-2r", "--duration", "0.5", "--json"]).expect_code(0).json();
     assert_eq!(controlled["energy_drift"], Value::Null);

@@ -85,6 +85,9 @@ pub struct SimulateArgs {
     /// Goal of a quintic or trapezoidal move (default: the demo's goal)
     #[arg(long, value_name = "Q", value_parser = joint_vector, allow_hyphen_values = true)]
     to: Option<JointVector>,
+    /// Joint velocities at t = 0 (rad/s, m/s) [default: at rest]
+    #[arg(long, value_name = "QD", value_parser = joint_vector, allow_hyphen_values = true)]
+    from_qd: Option<JointVector>,
     /// Duration of a quintic or trapezoidal move (s); with --controller none, of the hold at --from
     #[arg(long, value_name = "T", default_value_t = DEMO_DURATION, value_parser = positive, allow_negative_numbers = true)]
     move_time: f64,
@@ -179,6 +182,7 @@ impl SimulateArgs {
             trajectory: self.trajectory.into(),
             from: self.from.as_ref().map(|v| v.0.clone()),
             to: self.to.as_ref().map(|v| v.0.clone()),
+            initial_velocity: self.from_qd.as_ref().map(|v| v.0.clone()),
             move_time: self.move_time,
             duration: self.duration,
             method: self.method()?,
@@ -284,6 +288,7 @@ fn flag(what: &str) -> Option<&'static str> {
         setting::MOVE_TIME => "--move-time",
         setting::START => "--from",
         setting::GOAL => "--to",
+        setting::INITIAL_QD => "--from-qd",
         _ => return None,
     })
 }

@@ -312,7 +312,10 @@ pub(crate) mod tests {
         assert!(started.elapsed().as_secs_f64() < 1.0, "refused only after {:?}", started.elapsed());
         assert!(matches!(err, Error::TooLarge { size: 300_000_000, unit: "steps", .. }), "{err}");
         let bad_step = StepTest { method: Method::Rk4 { step: 5.0 }, ..StepTest::default() };
-        assert!(matches!(refused(ReportOptions { step_test: bad_step, ..ReportOptions::quick() }), Error::InvalidOption { .. }));
+        assert!(matches!(
+            refused(ReportOptions { step_test: bad_step, ..ReportOptions::quick() }),
+            Error::InvalidOption { .. }
+        ));
     }
 
     #[test]

@@ -123,6 +123,8 @@ pub struct Scenario {
     pub from: Option<Vec<f64>>,
     /// Goal of a quintic or trapezoidal move (default: the demo's goal).
     pub to: Option<Vec<f64>>,
+    /// Joint velocities at t = 0 (rad/s, m/s); `None`: at rest.
+    pub initial_velocity: Option<Vec<f64>>,
     /// Duration of a quintic or trapezoidal move (s).
     pub move_time: f64,
     /// Simulated time (s); `None`: the move's duration plus [`SETTLE_TIME`].
@@ -146,6 +148,7 @@ impl Default for Scenario {
             trajectory: TrajectoryKind::Demo,
             from: None,
             to: None,
+            initial_velocity: None,
             move_time: DEMO_DURATION,
             duration: None,
             method: Method::default(),
@@ -277,8 +280,9 @@ pub struct Outcome {
 
 /// Simulate `plant` under `scenario`, with independent-joint gains from the mean GIM diagonal
 /// of `gains_from` ([`GAIN_SAMPLES`] configurations, seed [`GAIN_SEED`]; pass the plant
-/// itself, or the original arm to give a modified one the same gains), starting at rest at
-/// the reference's start; `progress(t)` after every integration step.
+/// itself, or the original arm to give a modified one the same gains), starting at the
+/// reference's start with the scenario's initial velocity (at rest by default);
+/// `progress(t)` after every integration step.
 ///
 /// # Errors
 /// As [`reference()`], [`controller`] and [`crate::simulate::simulate`];
@@ -326,7 +330,7 @@ pub fn run(plant: &Robot, gains_from: &Robot, scenario: &Scenario, progress: &mu
         vec![0.0; plant.dof()]
     };
     let mut control = controller(plant, scenario.controller, &inertia, scenario.bandwidth)?;
-    let qd0 = vec![0.0; plant.dof()];
+    let qd0 = scenario.initial_velocity.clone().unwrap_or_else(|| vec![0.0; plant.dof()]);
     let trajectory =
         simulate_with_progress(plant, control.as_mut(), &reference, reference.start(), &qd0, &options, progress)?;
     let metrics = tracking(&trajectory);
@@ -418,5 +422,15 @@ mod tests {
         assert!(drift.peak_kinetic > 0.1 && drift.relative < 1e-6, "{drift:?}");
         let controlled = run(&robot, &robot, &Scenario::default(), &mut |_| {}).unwrap();
         assert!(controlled.energy_drift.is_none());
+        // thrown instead of let go: the record starts with the velocity, T(0) = ½ q̇ᵀ M q̇ > 0
+        let thrown = Scenario { initial_velocity: Some(vec![1.0, -0.5, 2.0]), ..free };
+        let out = run(&robot, &robot, &thrown, &mut |_| {}).unwrap();
+        assert_eq!(out.trajectory.qd.row(0), [1.0, -0.5, 2.0]);
+        let mut meter = super::super::EnergyMeter::new(&robot);
+        let e0 = meter.energy(&robot, out.trajectory.q.row(0), out.trajectory.qd.row(0)).unwrap();
+        assert!(e0.kinetic > 0.01 && (out.energy_drift.unwrap().initial - e0.total()).abs() < 1e-12);
+        let wrong = Scenario { initial_velocity: Some(vec![1.0]), ..Scenario::default() };
+        let err = run(&robot, &robot, &wrong, &mut |_| {}).err().unwrap();
+        assert!(matches!(err, Error::DimensionMismatch { ref what, .. } if what == setting::INITIAL_QD), "{err}");
     }
 }

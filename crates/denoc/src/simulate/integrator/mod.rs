@@ -16,8 +16,17 @@
 //! J. R. Dormand, P. J. Prince, *A family of embedded Runge–Kutta formulae*, J. Comput. Appl.
 //! Math. 6 (1980) 19–26.
 
+mod dormand_prince;
+
+use super::setting;
+use super::StopCause;
+use crate::text::round_trip;
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
+
+/// Most steps one RK4 integration may take (checked before it starts: RK4 has no step budget
+/// of its own).
+pub const MAX_RK4_STEPS: u64 = 10_000_000;
 
 /// A system of first-order ordinary differential equations ẋ = f(t, x).
 ///
@@ -114,29 +123,91 @@ impl Method {
     /// Reject non-positive or non-finite settings.
     ///
     /// # Errors
-    /// [`Error::Unsupported`] naming the setting and the value.
+    /// [`Error::InvalidOption`] naming the setting ([`setting`]) and the value.
+    ///
+    /// ```
+    /// use denoc::simulate::{setting, Method};
+    /// let err = Method::Rk4 { step: -0.01 }.check().unwrap_err();
+    /// assert!(matches!(err, denoc::Error::InvalidOption { ref what, .. } if what == setting::RK4_STEP));
+    /// ```
     pub fn check(&self) -> Result<()> {
-        let bad = |what: &str, v: f64| Err(Error::Unsupported(format!("{what} must be a positive number, got {v}")));
+        let bad = |what: &str, v: f64| {
+            Err(Error::InvalidOption {
+                what: what.into(),
+                value: round_trip(v),
+                reason: "must be a positive number".into(),
+            })
+        };
         match self {
-            Method::Rk4 { step } if !(step.is_finite() && *step > 0.0) => bad("the RK4 step", *step),
+            Method::Rk4 { step } if !(step.is_finite() && *step > 0.0) => bad(setting::RK4_STEP, *step),
             Method::DormandPrince(tol) => {
                 if !(tol.rtol.is_finite() && tol.rtol > 0.0) {
-                    return bad("the relative tolerance", tol.rtol);
+                    return bad(setting::RELATIVE_TOLERANCE, tol.rtol);
                 }
                 if !(tol.atol.is_finite() && tol.atol > 0.0) {
-                    return bad("the absolute tolerance", tol.atol);
+                    return bad(setting::ABSOLUTE_TOLERANCE, tol.atol);
                 }
                 if let Some(h) = tol.initial_step.filter(|h| !(h.is_finite() && *h > 0.0)) {
-                    return bad("the initial step", h);
+                    return bad(setting::INITIAL_STEP, h);
                 }
                 if tol.max_step.is_nan() || tol.max_step <= 0.0 {
-                    return bad("the largest step", tol.max_step);
+                    return bad(setting::LARGEST_STEP, tol.max_step);
                 }
                 Ok(())
             }
             Method::Rk4 { .. } => Ok(()),
         }
     }
+
+    /// [`Method::check`], and for RK4 a step no longer than the run's `span` (s) and at most
+    /// [`MAX_RK4_STEPS`] steps to cover it.
+    ///
+    /// # Errors
+    /// As [`Method::check`]; [`Error::InvalidOption`] for an RK4 step longer than a run that
+    /// is not empty; [`Error::TooLarge`] (unit `"steps"`) for too many RK4 steps.
+    ///
+    /// ```
+    /// use denoc::simulate::{Method, MAX_RK4_STEPS};
+    /// assert!(Method::Rk4 { step: 1e-3 }.check_run(2.0).is_ok());
+    /// // one step of 5 s cannot sample a 2 s run
+    /// assert!(matches!(Method::Rk4 { step: 5.0 }.check_run(2.0), Err(denoc::Error::InvalidOption { .. })));
+    /// let err = Method::Rk4 { step: 1e-9 }.check_run(100.0).unwrap_err();
+    /// assert!(matches!(err, denoc::Error::TooLarge { size, limit, unit: "steps", .. } if size == 100_000_000_000 && limit == MAX_RK4_STEPS));
+    /// ```
+    pub fn check_run(&self, span: f64) -> Result<()> {
+        self.check()?;
+        let Method::Rk4 { step } = *self else { return Ok(()) };
+        if span > 0.0 && step > span {
+            return Err(Error::InvalidOption {
+                what: setting::RK4_STEP.into(),
+                value: round_trip(step),
+                reason: format!(
+                    "longer than the run ({} s); a fixed step must divide the run into at least one step",
+                    round_trip(span)
+                ),
+            });
+        }
+        let steps = rk4_steps(span, step);
+        if steps > MAX_RK4_STEPS as f64 {
+            return Err(Error::TooLarge {
+                what: format!("RK4 integration of {} s in steps of {} s", round_trip(span), round_trip(step)),
+                size: steps.min(u64::MAX as f64) as u64,
+                limit: MAX_RK4_STEPS,
+                unit: "steps",
+                hint: Some("a longer RK4 step, or the adaptive Dormand–Prince integrator".into()),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// The number of RK4 steps of length ≤ `step` that cover `span` (at least one); a ratio
+/// within rounding (10⁻¹² relative) of a whole number is that number.
+fn rk4_steps(span: f64, step: f64) -> f64 {
+    let ratio = span / step;
+    let whole = ratio.round();
+    let steps = if (ratio - whole).abs() <= 1e-12 * whole { whole } else { ratio.ceil() };
+    steps.max(1.0)
 }
 
 /// Work done by one integration.
@@ -213,9 +284,9 @@ impl Step<'_> {
 ///
 /// # Errors
 /// [`Error::DimensionMismatch`] when `x` does not have the system's dimension,
-/// [`Error::Unsupported`] for a bad method setting or `t1 < t0`, [`Error::Simulation`] when
-/// the adaptive step size underflows or the step budget runs out, and any error of the
-/// system or the observer.
+/// [`Error::InvalidOption`] for a bad method setting or `t1 < t0`, as [`Method::check_run`]
+/// for the RK4 step, [`Error::SimulationStopped`] when the adaptive step size underflows or
+/// the step budget runs out ([`StopCause`]), and any error of the system or the observer.
 ///
 /// ```
 /// use denoc::simulate::{integrate, Method, OdeSystem, Tolerances};
@@ -250,13 +321,16 @@ where
         return Err(Error::DimensionMismatch { what: "state".into(), expected: system.dim(), found: x.len() });
     }
     if !(t0.is_finite() && t1.is_finite() && t1 >= t0) {
-        return Err(Error::Unsupported(format!(
-            "the integration interval [{t0}, {t1}] is not a forward time interval"
-        )));
+        return Err(Error::InvalidOption {
+            what: "integration interval".into(),
+            value: format!("[{t0}, {t1}]"),
+            reason: "must be a forward interval of finite times".into(),
+        });
     }
+    method.check_run(t1 - t0)?;
     match method {
         Method::Rk4 { step } => rk4(system, *step, t0, t1, x, observe),
-        Method::DormandPrince(tol) => dormand_prince(system, tol, t0, t1, x, observe),
+        Method::DormandPrince(tol) => dormand_prince::integrate(system, tol, t0, t1, x, observe),
     }
 }
 
@@ -286,7 +360,7 @@ where
     let n = x.len();
     let mut stats = IntegrationStats::default();
     let span = t1 - t0;
-    let count = ((span / step) * (1.0 - 1e-12)).ceil().max(1.0) as usize;
+    let count = rk4_steps(span, step) as usize;
     let h = span / count as f64;
     let [mut k1, mut k2, mut k3, mut k4, mut tmp] = std::array::from_fn(|_| vec![0.0; n]);
     let (mut x0, mut x1) = (x.to_vec(), vec![0.0; n]);
@@ -314,193 +388,6 @@ where
         observe(system, &view)?;
         std::mem::swap(&mut x0, &mut x1);
         std::mem::swap(&mut k1, &mut k2);
-    }
-    x.copy_from_slice(&x0);
-    Ok(stats)
-}
-
-// Dormand–Prince 5(4), Hairer et al. Table II.5.2: nodes c, stage matrix a, fifth-order weights
-// b (= the last stage row: FSAL), error weights e = b − b̂, and the dense-output weights d of
-// the continuous extension (§II.6, eq. 6.12 and the coefficients after it).
-const C2: f64 = 1.0 / 5.0;
-const C3: f64 = 3.0 / 10.0;
-const C4: f64 = 4.0 / 5.0;
-const C5: f64 = 8.0 / 9.0;
-const A21: f64 = 1.0 / 5.0;
-const A31: f64 = 3.0 / 40.0;
-const A32: f64 = 9.0 / 40.0;
-const A41: f64 = 44.0 / 45.0;
-const A42: f64 = -56.0 / 15.0;
-const A43: f64 = 32.0 / 9.0;
-const A51: f64 = 19372.0 / 6561.0;
-const A52: f64 = -25360.0 / 2187.0;
-const A53: f64 = 64448.0 / 6561.0;
-const A54: f64 = -212.0 / 729.0;
-const A61: f64 = 9017.0 / 3168.0;
-const A62: f64 = -355.0 / 33.0;
-const A63: f64 = 46732.0 / 5247.0;
-const A64: f64 = 49.0 / 176.0;
-const A65: f64 = -5103.0 / 18656.0;
-const B1: f64 = 35.0 / 384.0;
-const B3: f64 = 500.0 / 1113.0;
-const B4: f64 = 125.0 / 192.0;
-const B5: f64 = -2187.0 / 6784.0;
-const B6: f64 = 11.0 / 84.0;
-const E1: f64 = 71.0 / 57600.0;
-const E3: f64 = -71.0 / 16695.0;
-const E4: f64 = 71.0 / 1920.0;
-const E5: f64 = -17253.0 / 339200.0;
-const E6: f64 = 22.0 / 525.0;
-const E7: f64 = -1.0 / 40.0;
-const D1: f64 = -12715105075.0 / 11282082432.0;
-const D3: f64 = 87487479700.0 / 32700410799.0;
-const D4: f64 = -10690763975.0 / 1880347072.0;
-const D5: f64 = 701980252875.0 / 199316789632.0;
-const D6: f64 = -1453857185.0 / 822651844.0;
-const D7: f64 = 69997945.0 / 29380423.0;
-
-/// Step-size controller: h_new = h · clamp(SAFETY · ‖e‖^(−1/5), FAC_MIN, FAC_MAX).
-const SAFETY: f64 = 0.9;
-const FAC_MIN: f64 = 0.2;
-const FAC_MAX: f64 = 10.0;
-
-/// The scaled RMS norm of `e` (see [`Tolerances`]).
-fn error_norm(e: &[f64], x0: &[f64], x1: &[f64], tol: &Tolerances) -> f64 {
-    let n = e.len().max(1) as f64;
-    let sum: f64 = e
-        .iter()
-        .zip(x0.iter().zip(x1))
-        .map(|(ei, (a, b))| {
-            let sc = tol.atol + tol.rtol * a.abs().max(b.abs());
-            (ei / sc) * (ei / sc)
-        })
-        .sum();
-    (sum / n).sqrt()
-}
-
-/// Hairer's starting step (§II.4): h₀ = 0.01 ‖x₀‖/‖f₀‖, one Euler step to estimate the second
-/// derivative, then h = min(100 h₀, (0.01 / max(‖f₀‖, ‖ẍ‖))^(1/5)).
-fn starting_step<S: OdeSystem + ?Sized>(
-    system: &mut S,
-    tol: &Tolerances,
-    t0: f64,
-    x0: &[f64],
-    f0: &[f64],
-    tmp: &mut [f64],
-    f1: &mut [f64],
-) -> Result<f64> {
-    let zeros = |v: &[f64]| error_norm(v, x0, x0, tol);
-    let (d0, d1) = (zeros(x0), zeros(f0));
-    let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
-    combine(tmp, x0, h0, &[(1.0, f0)]);
-    system.derivative(t0 + h0, tmp, f1)?;
-    for (a, b) in tmp.iter_mut().zip(f1.iter().zip(f0)) {
-        *a = b.0 - b.1;
-    }
-    let d2 = zeros(tmp) / h0;
-    let h1 = if d1.max(d2) <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { (0.01 / d1.max(d2)).powf(0.2) };
-    Ok((100.0 * h0).min(h1))
-}
-
-/// Adaptive Dormand–Prince 5(4) with FSAL (the seventh stage is f at the new point, the next
-/// step's first) and the continuous extension for [`Step::interpolate`].
-fn dormand_prince<S, O>(
-    system: &mut S,
-    tol: &Tolerances,
-    t0: f64,
-    t1: f64,
-    x: &mut [f64],
-    mut observe: O,
-) -> Result<IntegrationStats>
-where
-    S: OdeSystem + ?Sized,
-    O: FnMut(&mut S, &Step<'_>) -> Result<()>,
-{
-    let n = x.len();
-    let mut stats = IntegrationStats::default();
-    let [mut k1, mut k2, mut k3, mut k4, mut k5, mut k6, mut k7, mut tmp, mut r3, mut r4, mut r5] =
-        std::array::from_fn(|_| vec![0.0; n]);
-    let (mut x0, mut x1) = (x.to_vec(), vec![0.0; n]);
-    system.derivative(t0, &x0, &mut k1)?;
-    stats.evaluations += 1;
-    if t1 == t0 {
-        return Ok(stats);
-    }
-    let mut h = match tol.initial_step {
-        Some(h) => h,
-        None => {
-            stats.evaluations += 1;
-            starting_step(system, tol, t0, &x0, &k1, &mut tmp, &mut k2)?
-        }
-    };
-    let mut t = t0;
-    let mut last_rejected = false;
-    while t < t1 {
-        if stats.steps + stats.rejected >= tol.max_steps {
-            return Err(Error::Simulation {
-                time: t,
-                message: format!(
-                    "{} integration steps were not enough to reach t = {t1} s; loosen the tolerances or raise the step budget",
-                    tol.max_steps
-                ),
-            });
-        }
-        h = h.min(tol.max_step);
-        let remaining = t1 - t;
-        // land on t1 exactly, and never leave a sliver shorter than a hundredth of a step
-        let last = h >= remaining * 0.99;
-        if last {
-            h = remaining;
-        }
-        if h <= 16.0 * f64::EPSILON * t.abs().max(1.0) {
-            return Err(Error::Simulation {
-                time: t,
-                message: format!("the step size fell to {h:e} s; the dynamics are too stiff or not smooth here for the tolerances asked"),
-            });
-        }
-        combine(&mut tmp, &x0, h, &[(A21, &k1)]);
-        system.derivative(t + C2 * h, &tmp, &mut k2)?;
-        combine(&mut tmp, &x0, h, &[(A31, &k1), (A32, &k2)]);
-        system.derivative(t + C3 * h, &tmp, &mut k3)?;
-        combine(&mut tmp, &x0, h, &[(A41, &k1), (A42, &k2), (A43, &k3)]);
-        system.derivative(t + C4 * h, &tmp, &mut k4)?;
-        combine(&mut tmp, &x0, h, &[(A51, &k1), (A52, &k2), (A53, &k3), (A54, &k4)]);
-        system.derivative(t + C5 * h, &tmp, &mut k5)?;
-        combine(&mut tmp, &x0, h, &[(A61, &k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]);
-        let t_new = if last { t1 } else { t + h };
-        system.derivative(t_new, &tmp, &mut k6)?;
-        combine(&mut x1, &x0, h, &[(B1, &k1), (B3, &k3), (B4, &k4), (B5, &k5), (B6, &k6)]);
-        system.derivative(t_new, &x1, &mut k7)?;
-        stats.evaluations += 6;
-        // e = h Σ e_j k_j (in tmp)
-        for i in 0..n {
-            tmp[i] = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
-        }
-        let err = error_norm(&tmp, &x0, &x1, tol);
-        let err = if err.is_nan() { f64::INFINITY } else { err };
-        if err <= 1.0 {
-            // continuous extension: r₃ = h k₁ − r₂, r₄ = r₂ − h k₇ − r₃, r₅ = h Σ d_j k_j
-            for i in 0..n {
-                let r2 = x1[i] - x0[i];
-                r3[i] = h * k1[i] - r2;
-                r4[i] = r2 - h * k7[i] - r3[i];
-                r5[i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
-            }
-            stats.steps += 1;
-            let view =
-                Step { t0: t, t1: t_new, x0: &x0, x1: &x1, dense: Dense::DormandPrince { r3: &r3, r4: &r4, r5: &r5 } };
-            observe(system, &view)?;
-            t = t_new;
-            std::mem::swap(&mut x0, &mut x1);
-            std::mem::swap(&mut k1, &mut k7);
-            let cap = if last_rejected { 1.0 } else { FAC_MAX };
-            h *= (SAFETY * err.powf(-0.2)).clamp(FAC_MIN, cap);
-            last_rejected = false;
-        } else {
-            stats.rejected += 1;
-            h *= (SAFETY * err.powf(-0.2)).clamp(FAC_MIN, 1.0);
-            last_rejected = true;
-        }
     }
     x.copy_from_slice(&x0);
     Ok(stats)
@@ -569,9 +456,16 @@ mod tests {
     #[test]
     fn bad_settings_are_refused() {
         let mut x = [1.0, 0.0];
-        assert!(integrate(&mut Oscillator, &Method::Rk4 { step: 0.0 }, 0.0, 1.0, &mut x, |_, _| Ok(())).is_err());
+        let run = |method: &Method, x: &mut [f64]| integrate(&mut Oscillator, method, 0.0, 1.0, x, |_, _| Ok(()));
+        let is_option = |r: Result<IntegrationStats>, name: &str| matches!(r, Err(Error::InvalidOption { ref what, .. }) if what == name);
+        assert!(is_option(run(&Method::Rk4 { step: 0.0 }, &mut x), setting::RK4_STEP));
         let nan = Method::DormandPrince(Tolerances::new(f64::NAN, 1e-9));
-        assert!(integrate(&mut Oscillator, &nan, 0.0, 1.0, &mut x, |_, _| Ok(())).is_err());
+        assert!(is_option(run(&nan, &mut x), setting::RELATIVE_TOLERANCE));
+        // a fixed step longer than the run, and more fixed steps than the limit, before any work
+        assert!(is_option(run(&Method::Rk4 { step: 1.5 }, &mut x), setting::RK4_STEP));
+        let tiny = Method::Rk4 { step: 1e-8 };
+        assert!(matches!(run(&tiny, &mut x), Err(Error::TooLarge { size: 100_000_000, unit: "steps", .. })));
+        assert!(run(&Method::Rk4 { step: 1.0 }, &mut x).is_ok());
         let mut short = [1.0];
         assert!(matches!(
             integrate(&mut Oscillator, &Method::default(), 0.0, 1.0, &mut short, |_, _| Ok(())),
@@ -585,6 +479,11 @@ mod tests {
         let tol = Tolerances { max_steps: 5, ..Tolerances::new(1e-12, 1e-12) };
         let err =
             integrate(&mut Oscillator, &Method::DormandPrince(tol), 0.0, 10.0, &mut x, |_, _| Ok(())).unwrap_err();
-        assert!(matches!(err, Error::Simulation { time, .. } if time > 0.0 && time < 10.0), "{err}");
+        assert!(
+            matches!(err, Error::SimulationStopped { time, cause: StopCause::StepBudget { steps: 5, end } } if time > 0.0 && time < 10.0 && end == 10.0),
+            "{err}"
+        );
+        // the library's message names no option of a program built on it
+        assert!(!err.to_string().contains("--") && !err.to_string().contains("budget"), "{err}");
     }
 }

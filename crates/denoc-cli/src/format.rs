@@ -1,35 +1,24 @@
-//! Plain-text output: numbers, aligned tables, problem lines.
+//! Plain-text output: aligned tables, problem lines, triples of numbers.
+//!
+//! Numbers are `denoc::text::significant` with [`NumberStyle::TERMINAL`] (6 significant
+//! digits); full precision is what `--json` is for. Every text that came from a file (names of
+//! links, joints, models and files, the messages quoting them) is written through
+//! `denoc::text::terminal_safe`, so a control character or an ESC sequence in a name cannot
+//! move the cursor, colour the terminal or forge a line of `check`'s report; table cells are
+//! also cut at [`MAX_CELL`] characters.
 
 use denoc::model::{Problem, Severity};
 use denoc::spatial::JointKind;
+use denoc::text::{significant, terminal_safe, truncated, NumberStyle};
 
-/// A number with 6 significant digits, trailing zeros dropped; exponent form outside
-/// [1e-4, 1e6). Full precision is what `--json` is for.
+/// The longest table cell printed, in characters; a longer one (a name read from a file, say)
+/// is cut and says how much is missing.
+pub const MAX_CELL: usize = 120;
+
+/// `x` as the CLI's tables print it: `denoc::text::significant` with [`NumberStyle::TERMINAL`]
+/// (6 significant digits), named once here because every command's table calls it.
 pub fn num(x: f64) -> String {
-    if x == 0.0 {
-        return "0".to_string();
-    }
-    if !x.is_finite() {
-        return format!("{x}");
-    }
-    let a = x.abs();
-    if (1e-4..1e6).contains(&a) {
-        let prec = (5 - a.log10().floor() as i32).clamp(0, 12) as usize;
-        let s = format!("{x:.prec$}");
-        if s.contains('.') {
-            s.trim_end_matches('0').trim_end_matches('.').to_string()
-        } else {
-            s
-        }
-    } else {
-        let s = format!("{x:.5e}");
-        match s.split_once('e') {
-            Some((mantissa, exp)) if mantissa.contains('.') => {
-                format!("{}e{exp}", mantissa.trim_end_matches('0').trim_end_matches('.'))
-            }
-            _ => s,
-        }
-    }
+    significant(x, NumberStyle::TERMINAL)
 }
 
 /// `(x, y, z)` with [`num`] entries.
@@ -51,13 +40,19 @@ pub fn kind(k: JointKind) -> &'static str {
 }
 
 /// One problem as `check` and every refusing command print it:
-/// `error: FILE: link 'NAME', field FIELD: MESSAGE`.
+/// `error: FILE: link 'NAME', field FIELD: MESSAGE`, one line whatever the names hold (control
+/// characters escaped).
 pub fn problem_line(file: &str, p: &Problem) -> String {
     let severity = match p.severity {
         Severity::Error => "error",
         Severity::Warning => "warning",
     };
-    format!("{severity}: {file}: {} '{}', field {}: {}", p.kind, p.name, p.field, p.message)
+    terminal_safe(&format!("{severity}: {file}: {} '{}', field {}: {}", p.kind, p.name, p.field, p.message))
+}
+
+/// A table cell or header: control characters escaped, cut at [`MAX_CELL`] characters.
+fn cell(text: &str) -> String {
+    truncated(&terminal_safe(text), MAX_CELL)
 }
 
 /// Column alignment.
@@ -80,15 +75,17 @@ impl Table {
     /// A table with these column headers and alignments.
     pub fn new(columns: &[(&str, Align)]) -> Table {
         Table {
-            headers: columns.iter().map(|(h, _)| h.to_string()).collect(),
+            headers: columns.iter().map(|(h, _)| cell(h)).collect(),
             align: columns.iter().map(|(_, a)| *a).collect(),
             rows: Vec::new(),
         }
     }
 
-    /// Append a row (one cell per column).
+    /// Append a row (one cell per column; missing cells are empty, extra ones dropped).
     pub fn row(&mut self, cells: Vec<String>) {
         debug_assert_eq!(cells.len(), self.headers.len());
+        let mut cells: Vec<String> = cells.iter().map(|c| cell(c)).collect();
+        cells.resize(self.headers.len(), String::new());
         self.rows.push(cells);
     }
 
@@ -110,9 +107,13 @@ impl Table {
                 .iter()
                 .zip(&widths)
                 .zip(&self.align)
-                .map(|((s, &w), a)| match a {
-                    Align::Left => format!("{s:<w$}"),
-                    Align::Right => format!("{s:>w$}"),
+                .map(|((s, &w), a)| {
+                    // padded by hand: `format!`'s width is limited to u16::MAX and panics beyond
+                    let pad = " ".repeat(w.saturating_sub(s.chars().count()));
+                    match a {
+                        Align::Left => format!("{s}{pad}"),
+                        Align::Right => format!("{pad}{s}"),
+                    }
                 })
                 .collect();
             format!("  {}\n", parts.join("  ").trim_end())
@@ -145,24 +146,38 @@ mod tests {
     use super::*;
 
     #[test]
-    fn numbers_keep_six_significant_digits() {
-        assert_eq!(num(0.0), "0");
-        assert_eq!(num(-0.0), "0");
-        assert_eq!(num(1.5), "1.5");
-        assert_eq!(num(-9.81), "-9.81");
-        assert_eq!(num(std::f64::consts::PI), "3.14159");
-        assert_eq!(num(123456.7), "123457");
-        assert_eq!(num(0.000123456789), "0.000123457");
-        assert_eq!(num(1.0e-17), "1e-17");
-        assert_eq!(num(-2.5e7), "-2.5e7");
-        assert_eq!(num(1.666666666e-5), "1.66667e-5");
-    }
-
-    #[test]
     fn table_columns_align() {
         let mut t = Table::new(&[("name", Align::Left), ("mass", Align::Right)]);
         t.row(vec!["a".into(), "1.5".into()]);
         t.row(vec!["long".into(), "10".into()]);
         assert_eq!(t.render(), "  name  mass\n  ----  ----\n  a      1.5\n  long    10\n");
+    }
+
+    #[test]
+    fn a_huge_cell_is_cut_and_does_not_panic() {
+        let mut t = Table::new(&[("name", Align::Left), ("mass", Align::Right)]);
+        t.row(vec!["x".repeat(70_000), "1".into()]);
+        let out = t.render();
+        assert!(out.len() < 400, "{} bytes", out.len());
+        assert!(out.contains(&format!("{}… ({} more characters)", "x".repeat(MAX_CELL), 70_000 - MAX_CELL)), "{out}");
+    }
+
+    #[test]
+    fn control_characters_in_cells_and_problem_lines_are_escaped() {
+        let mut t = Table::new(&[("a\u{1b}[2J", Align::Left)]);
+        t.row(vec!["l1\nerror: forged".into()]);
+        let out = t.render();
+        assert!(!out.contains('\u{1b}') && out.lines().count() == 3, "{out}");
+        assert!(out.contains("l1\\nerror: forged"), "{out}");
+        let p = Problem {
+            severity: Severity::Warning,
+            kind: "link",
+            name: "l1\nerror: x.urdf: link 'l1', field mass: forged".into(),
+            field: "inertia".into(),
+            message: "m".into(),
+        };
+        let line = problem_line("x.urdf", &p);
+        assert_eq!(line.lines().count(), 1, "{line}");
+        assert!(line.starts_with("warning: x.urdf: link 'l1\\nerror:"), "{line}");
     }
 }

@@ -11,7 +11,7 @@ pub fn robot(model: &str, tip: Option<&str>) -> anyhow::Result<(RobotSpec, Robot
     let spec = load_spec(model, &LoadOptions { tip: tip.map(str::to_string) })?;
     let robot = Robot::new(spec.clone())?;
     for w in robot.warnings() {
-        eprintln!("{}", problem_line(robot.source(), w));
+        crate::warning::print(problem_line(robot.source(), w));
     }
     Ok((spec, robot))
 }

@@ -2,8 +2,10 @@
 //! the DeNOC formulation). It parses arguments, makes one library call per subcommand and
 //! formats the result; it holds no math.
 //!
-//! Exit codes: 0 success, 1 `check` found a problem, 2 bad input or usage. Errors go to
-//! stderr as `error: <message>`.
+//! Exit codes: 0 success, 1 `check` found an error (or a warning, with `--deny-warnings`) or
+//! `simplify` found the target infeasible, 2 bad input or usage. Errors go to stderr as
+//! `error: <message>` (at most [`MAX_MESSAGE`] characters, control characters escaped);
+//! warnings as `warning: ...`, silenced by `--quiet`.
 
 /// `print!` writing through [`stdout::write`]: a closed stdout (`denoc … | head`) ends the
 /// process quietly instead of panicking as std's `print!` does.
@@ -18,13 +20,17 @@ macro_rules! println {
 
 mod cmd;
 mod format;
+mod json;
 mod load;
+mod output;
 mod stdout;
 mod vector;
+mod warning;
 
 use clap::{Args, Parser, Subcommand};
 use cmd::convert::Format;
 use denoc::model::LoadOptions;
+use denoc::text::{terminal_safe, truncated};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -39,13 +45,20 @@ const MODEL_HELP: &str = "Model: a .urdf or .toml file, or the name of a bundled
                   show it, compute its generalized inertia matrix, Coriolis matrix, gravity, inverse and \
                   forward dynamics, convert it between URDF and TOML, time the kernels.\n\n\
                   Units are SI, angles in radians; joints are numbered from 1 (base) in the output.\n\
-                  Exit codes: 0 success, 1 `check` found a problem, 2 bad input or usage.",
+                  Exit codes: 0 success, 1 `check` found an error (or a warning, with --deny-warnings) or \
+                  `simplify` found the target infeasible, 2 bad input or usage.\n\
+                  --out FILE (convert, simplify, simulate, report) replaces a regular file atomically, keeping its \
+                  permissions, follows symbolic links, streams to a character device or FIFO (/dev/stdout, \
+                  /dev/null) and refuses a directory or a block device.",
     after_help = bundled_help()
 )]
 struct Cli {
     /// URDF only: the tip link of the serial chain when the tree branches
     #[arg(long, global = true, value_name = "LINK")]
     tip: Option<String>,
+    /// Print no warnings on stderr (errors are still printed; `check` still lists warnings)
+    #[arg(long, short, global = true)]
+    quiet: bool,
     #[command(subcommand)]
     command: Command,
 }
@@ -57,13 +70,17 @@ enum Command {
         long_about = "Validate a model and list every problem found (mass, mass centre, inertia not positive \
                       semidefinite or violating the triangle inequality, zero axes, duplicate names, ...), one a \
                       line on stdout, naming the file, the link or joint and the field.\n\n\
-                      Exit status: 0 when no problem is found, 1 when any error or warning is found, 2 when the \
-                      file cannot be read or parsed at all.",
-        after_help = "Example:\n  denoc check robot.urdf --tip tool0"
+                      Exit status: 0 when no error is found (warnings, e.g. a triangle-inequality violation, \
+                      are listed but the model is usable: every command accepts it), 1 when an error is found \
+                      (or any warning, with --deny-warnings), 2 when the file cannot be read or parsed at all.",
+        after_help = "Example:\n  denoc check robot.urdf --tip tool0 --deny-warnings"
     )]
     Check {
         #[arg(help = MODEL_HELP)]
         model: String,
+        /// Exit 1 on warnings too (the strict use, e.g. in CI)
+        #[arg(long)]
+        deny_warnings: bool,
     },
     /// Show a model: joints, limits, DH table, mass properties, consistency
     #[command(
@@ -80,12 +97,17 @@ enum Command {
     #[command(
         long_about = "Compute at the joint state given: the generalized inertia matrix I(q), the Coriolis \
                       matrix C(q, qd) in Christoffel form (zero when --qd is absent), the gravity vector g(q), \
-                      inverse dynamics tau = I qdd + C qd + g (needs --qd and --qdd) and forward dynamics \
-                      qdd = I^-1 (tau - C qd - g) (needs --tau; uses --qd, or zero rates).\n\n\
+                      inverse dynamics tau = I qdd + C qd + g (needs --qdd) and forward dynamics \
+                      qdd = I^-1 (tau - C qd - g) (needs --tau). Both use --qd, or zero rates when it is absent.\n\n\
                       Vectors are comma-separated numbers, one per joint, SI units and radians.\n\
                       --json prints one object with exactly the keys dof, joints, gim, coriolis, gravity, \
                       inverse, forward; matrices are row-major nested arrays; inverse and forward are null \
-                      when their inputs are not given.",
+                      when their inputs are not given.\n\n\
+                      When the GIM is singular at q (e.g. a point mass on its own joint axis), forward dynamics \
+                      is undefined: everything else is printed, forward is null, a warning on stderr names the \
+                      failing pivot, and the exit status is 0. A result that is not finite (the arithmetic \
+                      overflowed: a mass of 1e308 kg, rates of 1e200) is an error, exit status 2, naming the \
+                      quantity and the inputs it depends on; no NaN or null is printed for it.",
         after_help = "Example:\n  denoc dynamics planar-2r --q 0.3,-0.5 --qd 0.1,0.2 --qdd 0,1 --tau 10,2 --json"
     )]
     Dynamics(DynamicsArgs),
@@ -191,8 +213,8 @@ struct DynamicsArgs {
     /// Joint rates (default: zero)
     #[arg(long, value_name = "QD", value_parser = joint_vector, allow_hyphen_values = true)]
     qd: Option<JointVector>,
-    /// Joint accelerations, for inverse dynamics (needs --qd)
-    #[arg(long, value_name = "QDD", value_parser = joint_vector, allow_hyphen_values = true, requires = "qd")]
+    /// Joint accelerations, for inverse dynamics (with --qd, or zero rates)
+    #[arg(long, value_name = "QDD", value_parser = joint_vector, allow_hyphen_values = true)]
     qdd: Option<JointVector>,
     /// Joint forces, for forward dynamics (N·m or N)
     #[arg(long, value_name = "TAU", value_parser = joint_vector, allow_hyphen_values = true)]
@@ -241,6 +263,9 @@ fn bundled_help() -> String {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    if cli.quiet {
+        warning::silence();
+    }
     match run(cli) {
         Ok(true) => ExitCode::SUCCESS,
         Ok(false) => ExitCode::from(1),
@@ -255,7 +280,9 @@ fn main() -> ExitCode {
 fn run(cli: Cli) -> anyhow::Result<bool> {
     let tip = cli.tip.as_deref();
     match cli.command {
-        Command::Check { model } => cmd::check::run(&model, &LoadOptions { tip: cli.tip.clone() }),
+        Command::Check { model, deny_warnings } => {
+            cmd::check::run(&model, &LoadOptions { tip: cli.tip.clone() }, deny_warnings)
+        }
         Command::Info { model } => {
             let (spec, robot) = load::robot(&model, tip)?;
             print!("{}", cmd::info::report(&spec, &robot));
@@ -270,8 +297,11 @@ fn run(cli: Cli) -> anyhow::Result<bool> {
                 tau: a.tau.as_ref().map(|v| v.0.as_slice()),
             };
             let d = cmd::dynamics::compute(&robot, &state)?;
+            if let Some(s) = d.singular {
+                warning::print(format_args!("warning: {s}"));
+            }
             if a.json {
-                println!("{}", serde_json::to_string(&d)?);
+                println!("{}", json::to_string(&d)?);
             } else {
                 print!("{}", cmd::dynamics::render(&robot, &state, &d));
             }
@@ -310,11 +340,11 @@ fn run(cli: Cli) -> anyhow::Result<bool> {
                 }
             };
             if cfg!(debug_assertions) {
-                eprintln!("note: this denoc is a debug build; build with --release for meaningful timings");
+                warning::print("note: this denoc is a debug build; build with --release for meaningful timings");
             }
             let r = denoc::bench::time_kernels(&robot, &opts)?;
             if a.json {
-                println!("{}", cmd::bench::to_json(&r));
+                println!("{}", json::to_string(&cmd::bench::to_json(&r))?);
             } else {
                 print!("{}", cmd::bench::render(&r));
             }
@@ -323,25 +353,95 @@ fn run(cli: Cli) -> anyhow::Result<bool> {
     }
 }
 
+/// The most characters of one error message printed (a library message may quote a long
+/// input); the rest is cut, saying how much.
+const MAX_MESSAGE: usize = 2000;
+
+/// The most problem lines printed for a refused model (`denoc check` lists them all).
+const MAX_PROBLEMS: usize = 50;
+
 /// Print an error to stderr: a refused model as one `error:` line per problem (as `check`
-/// prints them), anything else as `error: <message>`.
+/// prints them, at most [`MAX_PROBLEMS`]), anything else as one line `error: <message>`, the
+/// flag at fault first when the library names a setting, control characters escaped, at most
+/// [`MAX_MESSAGE`] characters.
 fn report(e: &anyhow::Error) {
-    if let Some(denoc::Error::InvalidModel { file, problems }) = e.downcast_ref::<denoc::Error>() {
-        for p in problems {
-            eprintln!("{}", format::problem_line(file, p));
+    let library = e.downcast_ref::<denoc::Error>();
+    if let Some(denoc::Error::InvalidModel { file, problems }) = library {
+        for p in problems.iter().take(MAX_PROBLEMS) {
+            eprintln!("{}", truncated(&format::problem_line(file, p), MAX_MESSAGE));
+        }
+        if problems.len() > MAX_PROBLEMS {
+            eprintln!("error: … and {} more problem(s)", problems.len() - MAX_PROBLEMS);
         }
         let errors = problems.iter().filter(|p| p.severity == denoc::model::Severity::Error).count();
-        eprintln!("error: {file}: refused, {errors} error(s) in the model (`denoc check` lists every problem)");
-    } else {
-        // The causes a library message already quotes (e.g. the OS error of `Error::Io`)
-        // are not repeated.
-        let mut message = e.to_string();
-        for cause in e.chain().skip(1) {
-            let cause = cause.to_string();
-            if !message.contains(&cause) {
-                message = format!("{message}: {cause}");
-            }
+        eprintln!(
+            "error: {}: refused, {errors} error(s) in the model (`denoc check` lists every problem)",
+            truncated(&terminal_safe(file), MAX_MESSAGE)
+        );
+        return;
+    }
+    // The causes a library message already quotes (e.g. the OS error of `Error::Io`) are not
+    // repeated.
+    let mut message = e.to_string();
+    for cause in e.chain().skip(1) {
+        let cause = cause.to_string();
+        if !message.contains(&cause) {
+            message = format!("{message}: {cause}");
         }
-        eprintln!("error: {message}");
+    }
+    // the library's error may be a cause under a context, not the error itself
+    let flag = e.chain().find_map(|c| c.downcast_ref::<denoc::Error>()).and_then(flag_of);
+    if let Some(flag) = flag.filter(|f| !message.contains(f)) {
+        message = format!("{flag}: {message}");
+    }
+    eprintln!("error: {}", truncated(&terminal_safe(&message), MAX_MESSAGE));
+}
+
+/// The command-line flag behind a library error about a setting or an argument, when the
+/// library's name for it (`what`) is one of the flags' (the library never writes flag names).
+fn flag_of(e: &denoc::Error) -> Option<&'static str> {
+    use denoc::Error::*;
+    let what = match e {
+        InvalidOption { what, .. } | TooLarge { what, .. } | Conflict { what, .. } => what,
+        DimensionMismatch { what, .. } | NonFinite { what, .. } => what,
+        _ => return None,
+    };
+    let what = what.to_ascii_lowercase();
+    // exact names first (vectors of `dynamics`), then the words a longer `what` contains
+    const EXACT: [(&str, &str); 8] = [
+        ("q", "--q"),
+        ("theta", "--q"),
+        ("qd", "--qd"),
+        ("theta_dot", "--qd"),
+        ("qdd", "--qdd"),
+        ("theta_ddot", "--qdd"),
+        ("tau", "--tau"),
+        ("batches", "--batches"),
+    ];
+    const WORDS: [(&str, &str); 5] = [
+        ("batch time", "--batch-ms"),
+        ("batch duration", "--batch-ms"),
+        ("number of batches", "--batches"),
+        ("tip link", "--tip"),
+        ("tip", "--tip"),
+    ];
+    EXACT.iter().find(|(w, _)| what == *w).or_else(|| WORDS.iter().find(|(w, _)| what.contains(w))).map(|(_, f)| *f)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn library_settings_are_reported_under_their_flags() {
+        let option =
+            |what: &str| denoc::Error::InvalidOption { what: what.into(), value: "0".into(), reason: "r".into() };
+        assert_eq!(flag_of(&option("number of batches")), Some("--batches"));
+        assert_eq!(flag_of(&option("batch time")), Some("--batch-ms"));
+        assert_eq!(flag_of(&option("tip link")), Some("--tip"));
+        assert_eq!(flag_of(&option("reach factor")), None);
+        let length = denoc::Error::DimensionMismatch { what: "qdd".into(), expected: 2, found: 3 };
+        assert_eq!(flag_of(&length), Some("--qdd"));
+        assert_eq!(flag_of(&denoc::Error::SingularInertia { joint: 1, pivot: 0, value: 0.0 }), None);
     }
 }

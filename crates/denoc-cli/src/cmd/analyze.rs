@@ -49,7 +49,7 @@ pub fn run(args: &AnalyzeArgs, tip: Option<&str>) -> anyhow::Result<bool> {
         }
         let a = analyze_symbolic(&model, &SymbolicOptions { set: args.set.clone() })?;
         if args.json {
-            println!("{}", serde_json::to_string_pretty(&a.to_json())?);
+            println!("{}", crate::json::to_string_pretty(&a.to_json())?);
         } else if args.latex {
             print!("{}", a.to_latex());
         } else {
@@ -72,6 +72,6 @@ pub fn run(args: &AnalyzeArgs, tip: Option<&str>) -> anyhow::Result<bool> {
 /// Model warnings to stderr, as the other commands print them.
 fn warn(robot: &Robot) {
     for w in robot.warnings() {
-        eprintln!("{}", problem_line(robot.source(), w));
+        crate::warning::print(problem_line(robot.source(), w));
     }
 }

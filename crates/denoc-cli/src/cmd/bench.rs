@@ -2,6 +2,7 @@
 
 use crate::format::{joints, Align, Table};
 use denoc::bench::BenchReport;
+use denoc::text::terminal_safe;
 use serde_json::{json, Map, Value};
 
 /// The JSON object: `model`, `dof`, `ns_per_call` and `calls_per_batch` (objects keyed by
@@ -39,7 +40,7 @@ pub fn render(r: &BenchReport) -> String {
     }
     format!(
         "{}: {}, median of {} batches per kernel over 64 random states\n{}",
-        r.model,
+        terminal_safe(&r.model),
         joints(r.dof),
         r.batches,
         t.render()

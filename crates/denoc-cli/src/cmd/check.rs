@@ -1,13 +1,15 @@
-//! `denoc check MODEL`: list every problem of a model.
+//! `denoc check MODEL [--deny-warnings]`: list every problem of a model.
 
 use crate::format::{joints, problem_line};
 use denoc::model::{load_spec, LoadOptions, Severity};
+use denoc::text::terminal_safe;
 use denoc::Robot;
 
 /// Print every problem (errors, then warnings) to stdout, one a line, then a summary.
-/// Returns `Ok(true)` when the model is clean, `Ok(false)` when a problem was found; a file
-/// that cannot be read or parsed is an error (exit 2), not a finding.
-pub fn run(model: &str, options: &LoadOptions) -> anyhow::Result<bool> {
+/// Returns `Ok(true)` when the model passes: no error, and no warning either when
+/// `deny_warnings`; `Ok(false)` otherwise (exit 1). A file that cannot be read or parsed is an
+/// error (exit 2), not a finding.
+pub fn run(model: &str, options: &LoadOptions, deny_warnings: bool) -> anyhow::Result<bool> {
     let spec = load_spec(model, options)?;
     let mut problems = Robot::check(&spec);
     problems.sort_by_key(|p| p.severity != Severity::Error);
@@ -16,10 +18,16 @@ pub fn run(model: &str, options: &LoadOptions) -> anyhow::Result<bool> {
     }
     let errors = problems.iter().filter(|p| p.severity == Severity::Error).count();
     let warnings = problems.len() - errors;
+    let source = terminal_safe(&spec.source);
     if problems.is_empty() {
-        println!("{}: ok: {}, no problem found", spec.source, joints(spec.joints.len()));
+        println!("{source}: ok: {}, no problem found", joints(spec.joints.len()));
     } else {
-        println!("{}: {errors} error(s), {warnings} warning(s)", spec.source);
+        let verdict = match (errors, deny_warnings) {
+            (0, false) => "usable",
+            (0, true) => "refused (--deny-warnings)",
+            _ => "refused",
+        };
+        println!("{source}: {errors} error(s), {warnings} warning(s): {verdict}");
     }
-    Ok(problems.is_empty())
+    Ok(errors == 0 && (warnings == 0 || !deny_warnings))
 }

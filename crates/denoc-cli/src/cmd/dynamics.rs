@@ -1,7 +1,9 @@
 //! `denoc dynamics MODEL --q Q [--qd QD] [--qdd QDD] [--tau TAU] [--json]`.
 
 use crate::format::{joints, matrix, num, Align, Table};
+use anyhow::bail;
 use denoc::dynamics::{self, check_vector, JointMatrix, Workspace};
+use denoc::text::terminal_safe;
 use denoc::Robot;
 use serde::Serialize;
 
@@ -11,14 +13,15 @@ pub struct State<'a> {
     pub q: &'a [f64],
     /// Joint rates q̇ (zero when absent).
     pub qd: Option<&'a [f64]>,
-    /// Joint accelerations q̈ (needs q̇).
+    /// Joint accelerations q̈ (with q̇ = 0 when absent).
     pub qdd: Option<&'a [f64]>,
     /// Joint forces τ.
     pub tau: Option<&'a [f64]>,
 }
 
-/// Everything `dynamics` prints; the JSON object has exactly these keys, `inverse` and
-/// `forward` are `null` when their inputs were not given.
+/// Everything `dynamics` prints; the JSON object has exactly the keys `dof`, `joints`, `gim`,
+/// `coriolis`, `gravity`, `inverse`, `forward`; `inverse` and `forward` are `null` when their
+/// inputs were not given, `forward` also when the GIM is singular at `q` (see [`Self::singular`]).
 #[derive(Serialize)]
 pub struct Dynamics {
     /// Number of joints n.
@@ -31,17 +34,44 @@ pub struct Dynamics {
     pub coriolis: Vec<Vec<f64>>,
     /// g(q).
     pub gravity: Vec<f64>,
-    /// τ = I q̈ + C q̇ + g, when q̇ and q̈ are given.
+    /// τ = I q̈ + C q̇ + g, when q̈ is given (q̇ = 0 when absent).
     pub inverse: Option<Vec<f64>>,
-    /// q̈ = I⁻¹(τ − C q̇ − g), when τ is given (q̇ = 0 when absent).
+    /// q̈ = I⁻¹(τ − C q̇ − g), when τ is given (q̇ = 0 when absent) and I(q) is invertible.
     pub forward: Option<Vec<f64>>,
+    /// Why `forward` is missing although `--tau` was given: the GIM's failing pivot.
+    #[serde(skip)]
+    pub singular: Option<Singular>,
 }
 
-/// Check every vector's length and compute the kernels the inputs allow.
+/// The pivot of the LDLᵀ/Cholesky factorization of I(q) that is not positive.
+#[derive(Clone, Copy, Debug)]
+pub struct Singular {
+    /// 1-based joint of the failing pivot.
+    pub joint: usize,
+    /// Its value.
+    pub value: f64,
+}
+
+impl std::fmt::Display for Singular {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "forward dynamics undefined: the GIM is singular at this q (pivot of joint {} is {:e}); \
+             the GIM, gravity and inverse dynamics are still given",
+            self.joint, self.value
+        )
+    }
+}
+
+/// Check every vector's length, compute the kernels the inputs allow and check that each
+/// result is finite.
 ///
 /// # Errors
-/// A wrong length (naming the option and the number of joints), or a kernel's error.
-pub fn compute(robot: &Robot, s: &State) -> denoc::Result<Dynamics> {
+/// A wrong length (naming the option and the number of joints); a result that is not finite
+/// (naming the quantity, the inputs it depends on and their largest entries: the arithmetic
+/// overflowed); a kernel's error. A singular GIM is not an error: `forward` is `None` and
+/// [`Dynamics::singular`] says why.
+pub fn compute(robot: &Robot, s: &State) -> anyhow::Result<Dynamics> {
     let n = robot.dof();
     check_vector(robot, "--q", s.q)?;
     for (what, v) in [("--qd", s.qd), ("--qdd", s.qdd), ("--tau", s.tau)] {
@@ -52,27 +82,91 @@ pub fn compute(robot: &Robot, s: &State) -> denoc::Result<Dynamics> {
     let zero = vec![0.0; n];
     let qd = s.qd.unwrap_or(&zero);
     let mut ws = Workspace::new(robot);
+    let inputs = |flags: &[&'static str]| -> Vec<(&'static str, &[f64])> {
+        let all: [(&'static str, Option<&[f64]>); 4] =
+            [("--q", Some(s.q)), ("--qd", s.qd), ("--qdd", s.qdd), ("--tau", s.tau)];
+        all.into_iter().filter(|(f, _)| flags.contains(f)).filter_map(|(f, v)| v.map(|v| (f, v))).collect()
+    };
     let gim = dynamics::gim(robot, &mut ws, s.q)?.to_rows();
+    finite(robot, "the generalized inertia matrix I(q)", gim.iter().flatten(), &inputs(&["--q"]))?;
     let coriolis = if s.qd.is_some() {
         dynamics::coriolis(robot, &mut ws, s.q, qd)?.to_rows()
     } else {
         JointMatrix::zeros(n).to_rows()
     };
+    finite(robot, "the Coriolis matrix C(q, q̇)", coriolis.iter().flatten(), &inputs(&["--q", "--qd"]))?;
     let gravity = dynamics::gravity(robot, &mut ws, s.q)?.to_vec();
+    finite(robot, "the gravity vector g(q)", gravity.iter(), &inputs(&["--q"]))?;
     let inverse = match s.qdd {
         Some(qdd) => Some(dynamics::inverse_dynamics(robot, &mut ws, s.q, qd, qdd)?.to_vec()),
         None => None,
     };
+    if let Some(v) = &inverse {
+        finite(robot, "the inverse dynamics τ", v.iter(), &inputs(&["--q", "--qd", "--qdd"]))?;
+    }
+    let mut singular = None;
     let forward = match s.tau {
-        Some(tau) => Some(dynamics::forward_dynamics(robot, &mut ws, s.q, qd, tau)?.to_vec()),
+        Some(tau) => match dynamics::forward_dynamics(robot, &mut ws, s.q, qd, tau) {
+            Ok(qdd) => Some(qdd.to_vec()),
+            Err(denoc::Error::SingularInertia { joint, value, .. }) => {
+                singular = Some(Singular { joint, value });
+                None
+            }
+            Err(e) => return Err(e.into()),
+        },
         None => None,
     };
-    Ok(Dynamics { dof: n, joints: robot.joint_names(), gim, coriolis, gravity, inverse, forward })
+    if let Some(v) = &forward {
+        finite(robot, "the forward dynamics q̈", v.iter(), &inputs(&["--q", "--qd", "--tau"]))?;
+    }
+    Ok(Dynamics { dof: n, joints: robot.joint_names(), gim, coriolis, gravity, inverse, forward, singular })
+}
+
+/// Refuse a result with a NaN or an infinity: the inputs (or the model's numbers) are so large
+/// that the arithmetic overflowed. The message names the quantity, its first bad entry, the
+/// largest entry of each input it depends on and the model's largest mass.
+fn finite<'a>(
+    robot: &Robot,
+    quantity: &str,
+    values: impl Iterator<Item = &'a f64>,
+    inputs: &[(&str, &[f64])],
+) -> anyhow::Result<()> {
+    let Some((index, bad)) = values.enumerate().find(|(_, x)| !x.is_finite()) else {
+        return Ok(());
+    };
+    let mut causes: Vec<String> = inputs
+        .iter()
+        .filter_map(|(flag, v)| {
+            // an input of zeros is no cause
+            let (i, x) =
+                v.iter().enumerate().filter(|(_, x)| **x != 0.0).max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))?;
+            Some(format!("{flag} (largest: {} at joint {})", num(*x), i + 1))
+        })
+        .collect();
+    if let Some(l) = robot.links().iter().max_by(|a, b| a.inertial.mass.total_cmp(&b.inertial.mass)) {
+        causes.push(format!(
+            "the model's masses, inertias and lengths (largest mass: {} kg, link '{}')",
+            num(l.inertial.mass),
+            terminal_safe(&l.name)
+        ));
+    }
+    bail!(
+        "{quantity} is not finite (entry {} is {}): the arithmetic overflowed the range of f64 (about 1.8e308); \
+         it depends on {}; give values of a physical size",
+        index + 1,
+        num(*bad),
+        causes.join(", ")
+    )
 }
 
 /// The readable form: the two matrices, then one table of the joint-space vectors.
 pub fn render(robot: &Robot, s: &State, d: &Dynamics) -> String {
-    let mut out = format!("{} ({}): {}, SI units (rad, m, N·m, N)\n", robot.name(), robot.source(), joints(d.dof));
+    let mut out = format!(
+        "{} ({}): {}, SI units (rad, m, N·m, N)\n",
+        terminal_safe(robot.name()),
+        terminal_safe(robot.source()),
+        joints(d.dof)
+    );
     out.push_str("\nGeneralized inertia matrix I(q)\n");
     out.push_str(&matrix(&d.joints, &d.gim));
     if s.qd.is_some() {
@@ -106,10 +200,12 @@ pub fn render(robot: &Robot, s: &State, d: &Dynamics) -> String {
     out.push_str("\nJoint-space vectors\n");
     out.push_str(&t.render());
     if d.inverse.is_none() {
-        out.push_str("  (inverse dynamics needs --qd and --qdd)\n");
+        out.push_str("  (inverse dynamics needs --qdd)\n");
     }
-    if d.forward.is_none() {
-        out.push_str("  (forward dynamics needs --tau)\n");
+    match (d.forward.is_none(), d.singular) {
+        (true, Some(_)) => out.push_str("  (forward dynamics undefined: the GIM is singular at this q)\n"),
+        (true, None) => out.push_str("  (forward dynamics needs --tau)\n"),
+        (false, _) => {}
     }
     out
 }

@@ -2,19 +2,21 @@
 
 use crate::format::{self, kind, num, problem_line, triple, Align, Table};
 use denoc::model::{DhConvention, RobotSpec, Severity};
+use denoc::text::terminal_safe;
 use denoc::Robot;
 use std::fmt::Write;
 
-/// The report printed by `denoc info` for a validated model and the spec it came from.
+/// The report printed by `denoc info` for a validated model and the spec it came from (every
+/// name from the file escaped: table cells by [`Table`], the rest here).
 pub fn report(spec: &RobotSpec, robot: &Robot) -> String {
     let mut out = String::new();
     let _ = writeln!(
         out,
         "{} ({}): {}, base link '{}', total mass {} kg, gravity {} m/s²",
-        robot.name(),
-        robot.source(),
+        terminal_safe(robot.name()),
+        terminal_safe(robot.source()),
         format::joints(robot.dof()),
-        robot.base(),
+        terminal_safe(robot.base()),
         num(robot.total_mass()),
         triple(spec.gravity.to_array())
     );

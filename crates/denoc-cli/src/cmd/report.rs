@@ -80,7 +80,7 @@ pub fn run(first: &Robot, other: Option<&Robot>, args: &ReportArgs) -> anyhow::R
         ..ReportOptions::default()
     };
     let html = render(first, other, &options)?;
-    crate::cmd::convert::write_atomically(&args.out, html.as_bytes())?;
+    crate::output::write(&args.out, html.as_bytes())?;
     println!(
         "wrote {} ({} plots, {} KiB)",
         args.out.display(),

@@ -4,7 +4,6 @@
 //!
 //! Joints and links are numbered from 1 on the command line and from 0 in the library.
 
-use crate::cmd::convert::write_atomically;
 use crate::format::{num, triple, Align, Table};
 use crate::MODEL_HELP;
 use anyhow::bail;
@@ -474,11 +473,11 @@ pub fn run(robot: &Robot, args: &SimplifyArgs) -> anyhow::Result<bool> {
     let mut written = None;
     if let (Some(path), Some(is_urdf), Some(new)) = (args.out.as_deref(), urdf_out, report.robot.as_ref()) {
         let text = if is_urdf { urdf::to_string(new) } else { toml_format::to_string(new) };
-        write_atomically(path, text.as_bytes())?;
+        crate::output::write(path, text.as_bytes())?;
         written = Some(path.display().to_string());
     }
     if args.json {
-        println!("{}", serde_json::to_string(&to_json(robot, &report, written.as_deref()))?);
+        println!("{}", crate::json::to_string(&to_json(robot, &report, written.as_deref()))?);
     } else {
         print!("{}", render(robot, &args.model, &report, written.as_deref(), args.out.as_deref()));
     }

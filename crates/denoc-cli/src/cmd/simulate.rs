@@ -292,7 +292,7 @@ pub fn run(robot: &Robot, args: &SimulateArgs) -> anyhow::Result<()> {
             }
             OutFormat::Json => run.to_json().into_bytes(),
         };
-        crate::cmd::convert::write_atomically(path, &bytes)?;
+        crate::output::write(path, &bytes)?;
     }
     if args.json {
         let m = &outcome.metrics;
@@ -313,7 +313,7 @@ pub fn run(robot: &Robot, args: &SimulateArgs) -> anyhow::Result<()> {
             stats: run.stats,
             output: args.out.as_ref().map(|p| p.display().to_string()),
         };
-        println!("{}", serde_json::to_string(&summary)?);
+        println!("{}", crate::json::to_string(&summary)?);
     } else {
         print!("{}", render(robot, &scenario, &outcome));
         if let Some(path) = &args.out {

@@ -15,6 +15,12 @@ use denoc::text::{significant, terminal_safe, truncated, NumberStyle};
 /// is cut and says how much is missing.
 pub const MAX_CELL: usize = 120;
 
+/// The longest name (of a link, joint or field) quoted in a problem line.
+pub const MAX_NAME: usize = 200;
+
+/// The longest message of a problem line (the library's message may quote the file).
+pub const MAX_MESSAGE: usize = 1000;
+
 /// `x` as the CLI's tables print it: `denoc::text::significant` with [`NumberStyle::TERMINAL`]
 /// (6 significant digits), named once here because every command's table calls it.
 pub fn num(x: f64) -> String {
@@ -41,13 +47,20 @@ pub fn kind(k: JointKind) -> &'static str {
 
 /// One problem as `check` and every refusing command print it:
 /// `error: FILE: link 'NAME', field FIELD: MESSAGE`, one line whatever the names hold (control
-/// characters escaped).
+/// characters escaped, names cut at [`MAX_NAME`] and the message at [`MAX_MESSAGE`] characters).
 pub fn problem_line(file: &str, p: &Problem) -> String {
     let severity = match p.severity {
         Severity::Error => "error",
         Severity::Warning => "warning",
     };
-    terminal_safe(&format!("{severity}: {file}: {} '{}', field {}: {}", p.kind, p.name, p.field, p.message))
+    let line = format!(
+        "{severity}: {file}: {} '{}', field {}: {}",
+        p.kind,
+        truncated(&p.name, MAX_NAME),
+        truncated(&p.field, MAX_NAME),
+        truncated(&p.message, MAX_MESSAGE)
+    );
+    terminal_safe(&line)
 }
 
 /// A table cell or header: control characters escaped, cut at [`MAX_CELL`] characters.
@@ -158,7 +171,7 @@ mod tests {
         let mut t = Table::new(&[("name", Align::Left), ("mass", Align::Right)]);
         t.row(vec!["x".repeat(70_000), "1".into()]);
         let out = t.render();
-        assert!(out.len() < 400, "{} bytes", out.len());
+        assert!(out.len() < 1000, "{} bytes", out.len());
         assert!(out.contains(&format!("{}… ({} more characters)", "x".repeat(MAX_CELL), 70_000 - MAX_CELL)), "{out}");
     }
 

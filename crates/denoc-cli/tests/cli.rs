@@ -249,7 +249,6 @@ fn usage_errors_exit_2() {
     for args in [
         vec!["dynamics", "planar-2r", "--q", "0,0", "--bogus"],
         vec!["dynamics", "planar-2r"],
-        vec!["dynamics", "planar-2r", "--q", "0,0", "--qdd", "0,0"],
         vec!["frobnicate"],
         vec![],
         vec!["convert", "planar-2r", "--to", "sdf"],
@@ -373,12 +372,20 @@ inertia = { xx = 0.01, yy = 0.01, zz = 0.05 }
 "#;
 
 #[test]
-fn warnings_fail_check_but_other_commands_compute() {
+fn warnings_pass_check_unless_denied_and_other_commands_compute() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("flat.toml");
     std::fs::write(&path, TRIANGLE).unwrap();
-    let check = denoc(["check", arg(&path)]).expect_code(1);
+    let check = denoc(["check", arg(&path)]).expect_code(0);
     assert!(check.stdout.contains("warning: ") && check.stdout.contains("link 'plate', field inertia"));
+    assert!(check.stdout.contains("0 error(s), 1 warning(s)"), "{}", check.stdout);
+    let strict = denoc(["check", arg(&path), "--deny-warnings"]).expect_code(1);
+    assert_eq!(strict.stdout.lines().next(), check.stdout.lines().next(), "the same report");
+    // every bundled arm passes check; PUMA 560 has a warning (link 3's inertia), so is denied
+    for name in samples::names() {
+        denoc(["check", name]).expect_code(0);
+    }
+    denoc(["check", "puma560", "--deny-warnings"]).expect_code(1);
     let run = denoc(["dynamics", arg(&path), "--q", "0.2", "--json"]).expect_code(0);
     assert!(run.stderr.starts_with("warning: ") && run.stderr.contains("triangle inequality"), "{}", run.stderr);
     assert_eq!(run.json()["dof"], 1);

@@ -88,21 +88,21 @@ pub fn compute(robot: &Robot, s: &State) -> anyhow::Result<Dynamics> {
         all.into_iter().filter(|(f, _)| flags.contains(f)).filter_map(|(f, v)| v.map(|v| (f, v))).collect()
     };
     let gim = dynamics::gim(robot, &mut ws, s.q)?.to_rows();
-    finite(robot, "the generalized inertia matrix I(q)", gim.iter().flatten(), &inputs(&["--q"]))?;
+    finite(robot, "the generalized inertia matrix I(q)", n, gim.iter().flatten(), &inputs(&["--q"]))?;
     let coriolis = if s.qd.is_some() {
         dynamics::coriolis(robot, &mut ws, s.q, qd)?.to_rows()
     } else {
         JointMatrix::zeros(n).to_rows()
     };
-    finite(robot, "the Coriolis matrix C(q, q̇)", coriolis.iter().flatten(), &inputs(&["--q", "--qd"]))?;
+    finite(robot, "the Coriolis matrix C(q, q̇)", n, coriolis.iter().flatten(), &inputs(&["--q", "--qd"]))?;
     let gravity = dynamics::gravity(robot, &mut ws, s.q)?.to_vec();
-    finite(robot, "the gravity vector g(q)", gravity.iter(), &inputs(&["--q"]))?;
+    finite(robot, "the gravity vector g(q)", 1, gravity.iter(), &inputs(&["--q"]))?;
     let inverse = match s.qdd {
         Some(qdd) => Some(dynamics::inverse_dynamics(robot, &mut ws, s.q, qd, qdd)?.to_vec()),
         None => None,
     };
     if let Some(v) = &inverse {
-        finite(robot, "the inverse dynamics τ", v.iter(), &inputs(&["--q", "--qd", "--qdd"]))?;
+        finite(robot, "the inverse dynamics τ", 1, v.iter(), &inputs(&["--q", "--qd", "--qdd"]))?;
     }
     let mut singular = None;
     let forward = match s.tau {
@@ -117,17 +117,19 @@ pub fn compute(robot: &Robot, s: &State) -> anyhow::Result<Dynamics> {
         None => None,
     };
     if let Some(v) = &forward {
-        finite(robot, "the forward dynamics q̈", v.iter(), &inputs(&["--q", "--qd", "--tau"]))?;
+        finite(robot, "the forward dynamics q̈", 1, v.iter(), &inputs(&["--q", "--qd", "--tau"]))?;
     }
     Ok(Dynamics { dof: n, joints: robot.joint_names(), gim, coriolis, gravity, inverse, forward, singular })
 }
 
 /// Refuse a result with a NaN or an infinity: the inputs (or the model's numbers) are so large
 /// that the arithmetic overflowed. The message names the quantity, its first bad entry, the
-/// largest entry of each input it depends on and the model's largest mass.
+/// largest entry of each input it depends on and the model's largest mass. `values` are the
+/// entries row by row, `columns` a row (1 for a vector).
 fn finite<'a>(
     robot: &Robot,
     quantity: &str,
+    columns: usize,
     values: impl Iterator<Item = &'a f64>,
     inputs: &[(&str, &[f64])],
 ) -> anyhow::Result<()> {
@@ -153,7 +155,11 @@ fn finite<'a>(
     bail!(
         "{quantity} is not finite (entry {} is {}): the arithmetic overflowed the range of f64 (about 1.8e308); \
          it depends on {}; give values of a physical size",
-        index + 1,
+        if columns > 1 {
+            format!("({}, {})", index / columns + 1, index % columns + 1)
+        } else {
+            (index + 1).to_string()
+        },
         num(*bad),
         causes.join(", ")
     )

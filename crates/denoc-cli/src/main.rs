@@ -421,7 +421,7 @@ fn flag_of(e: &denoc::Error) -> Option<&'static str> {
     const WORDS: [(&str, &str); 5] = [
         ("batch time", "--batch-ms"),
         ("batch duration", "--batch-ms"),
-        ("number of batches", "--batches"),
+        ("batches", "--batches"),
         ("tip link", "--tip"),
         ("tip", "--tip"),
     ];

@@ -29,20 +29,28 @@ const MAX_SYMLINKS: usize = 40;
 /// "No space left on device"). Nothing is left behind on failure.
 pub fn write(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
     let shown = path.display();
-    let target = resolve(path).with_context(|| format!("cannot write {shown}"))?;
-    let metadata = match fs::metadata(&target) {
-        Ok(m) => Some(m),
-        Err(e) if e.kind() == ErrorKind::NotFound => None,
-        Err(e) => return Err(e).with_context(|| format!("cannot write {shown}")),
-    };
-    match metadata.as_ref().map(|m| Kind::of(m)) {
-        None | Some(Kind::Regular) => replace(path, &target, metadata.as_ref(), bytes),
-        Some(Kind::Stream) => stream(path, &target, bytes),
-        Some(Kind::Refused(what)) => {
-            let via =
-                if target != path { format!(" (through the link to {})", target.display()) } else { String::new() };
-            bail!("cannot write {shown}{via}: it is {what}; give the path of a file")
+    // `metadata` follows every link, the kernel's own (`/dev/stdout` → `/proc/self/fd/1` →
+    // a pipe) included
+    match fs::metadata(path) {
+        Ok(m) => match Kind::of(&m) {
+            Kind::Regular => {
+                let is_link = fs::symlink_metadata(path).is_ok_and(|l| l.file_type().is_symlink());
+                let target = if is_link {
+                    fs::canonicalize(path).with_context(|| format!("cannot write {shown}"))?
+                } else {
+                    path.to_path_buf()
+                };
+                replace(path, &target, Some(&m), bytes)
+            }
+            Kind::Stream => stream(path, bytes),
+            Kind::Refused(what) => bail!("cannot write {shown}: it is {what}; give the path of a file"),
+        },
+        Err(e) if e.kind() == ErrorKind::NotFound => {
+            // a new file, or a link (chain) to one still to be made
+            let target = dangling_target(path).with_context(|| format!("cannot write {shown}"))?;
+            replace(path, &target, None, bytes)
         }
+        Err(e) => Err(e).with_context(|| format!("cannot write {shown}")),
     }
 }
 
@@ -82,10 +90,9 @@ impl Kind {
     }
 }
 
-/// `path` with every symbolic link of its last component followed (the directories on the way
-/// need no resolving: a rename goes through them). The result may not exist yet (a new file,
-/// or a link to a file still to be made).
-fn resolve(path: &Path) -> anyhow::Result<PathBuf> {
+/// The path a missing `path` names: itself, or the end of the chain of symbolic links it
+/// starts (the directories on the way need no resolving: a rename goes through them).
+fn dangling_target(path: &Path) -> anyhow::Result<PathBuf> {
     let mut p = path.to_path_buf();
     for _ in 0..MAX_SYMLINKS {
         match fs::symlink_metadata(&p) {
@@ -153,9 +160,9 @@ fn keep_owner_and_mode(file: &File, m: &Metadata) -> std::io::Result<()> {
 
 /// Write `bytes` to a device or FIFO, checking each write and the final flush. (`File` is not
 /// buffered, so an error of the device, e.g. ENOSPC on `/dev/full`, is the `write` call's.)
-fn stream(path: &Path, target: &Path, bytes: &[u8]) -> anyhow::Result<()> {
+fn stream(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
     let shown = path.display();
-    let mut file = OpenOptions::new().write(true).open(target).with_context(|| format!("cannot write {shown}"))?;
+    let mut file = OpenOptions::new().write(true).open(path).with_context(|| format!("cannot write {shown}"))?;
     file.write_all(bytes).and_then(|()| file.flush()).with_context(|| format!("cannot write {shown}"))?;
     Ok(())
 }

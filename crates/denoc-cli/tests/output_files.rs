@@ -71,6 +71,13 @@ fn a_device_node_is_written_to_and_never_replaced() {
 }
 
 #[test]
+fn dev_stdout_is_a_stream_through_the_kernel_links() {
+    // /dev/stdout → /proc/self/fd/1 → the test's pipe: nothing to rename over
+    let run = denoc(["convert", "planar-2r", "--to", "toml", "--out", "/dev/stdout"]).expect_code(0);
+    assert_eq!(run.stdout, planar_toml() + "wrote /dev/stdout (toml, 2 joints)\n");
+}
+
+#[test]
 fn a_fifo_receives_the_bytes_and_stays_a_fifo() {
     let dir = tempfile::tempdir().unwrap();
     let fifo = dir.path().join("pipe.toml");

@@ -56,9 +56,10 @@ impl std::fmt::Display for Singular {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "forward dynamics undefined: the GIM is singular at this q (pivot of joint {} is {:e}); \
+            "forward dynamics undefined: the GIM is singular at this q (pivot of joint {} is {}); \
              the GIM, gravity and inverse dynamics are still given",
-            self.joint, self.value
+            self.joint,
+            num(self.value)
         )
     }
 }

@@ -113,9 +113,11 @@ enum Command {
     Dynamics(DynamicsArgs),
     /// Write a model as URDF or as denoc TOML
     #[command(
-        long_about = "Write a model as URDF or as denoc's TOML format, to stdout or to --out FILE. The file is \
-                      written to a temporary file in the same directory and renamed, so a failure never \
-                      leaves a partial file.",
+        long_about = "Write a model as URDF or as denoc's TOML format, to stdout or to --out FILE. A file is \
+                      written to a temporary file in the same directory and renamed over it, so a failure never \
+                      leaves a partial file; a file replaced keeps its permissions, a symbolic link is followed, \
+                      a character device or FIFO (/dev/null, /dev/stdout) is written to as a stream and never \
+                      replaced, a directory is refused.",
         after_help = "Example:\n  denoc convert puma560 --to urdf --out puma560.urdf"
     )]
     Convert {

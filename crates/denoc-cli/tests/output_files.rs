@@ -2,6 +2,9 @@
 //! its permissions, a symbolic link is followed, a device node or a FIFO receives a stream
 //! (every write checked) and is never replaced, a directory is refused, and a failed write
 //! leaves nothing behind.
+//!
+//! The system's own nodes are only ever reached through links made in a temporary directory:
+//! a regression would then replace the link, not `/dev/null` of the machine running the tests.
 
 #![cfg(unix)]
 
@@ -30,16 +33,14 @@ fn is_char_device(p: &Path) -> bool {
 }
 
 #[test]
-fn a_full_device_reports_no_space_directly_and_through_a_symlink() {
+fn a_full_device_reports_no_space_through_a_symlink() {
     let dir = tempfile::tempdir().unwrap();
     let link = dir.path().join("arm.toml");
     std::os::unix::fs::symlink("/dev/full", &link).unwrap();
-    for out in [Path::new("/dev/full"), link.as_path()] {
-        let run = denoc(["convert", "planar-2r", "--to", "toml", "--out", arg(out)]).expect_code(2);
-        assert!(run.stderr.contains("No space left on device"), "{}", run.stderr);
-        assert!(run.stderr.contains(arg(out)), "the path is named: {}", run.stderr);
-        assert!(!run.stdout.contains("wrote"), "{}", run.stdout);
-    }
+    let run = denoc(["convert", "planar-2r", "--to", "toml", "--out", arg(&link)]).expect_code(2);
+    assert!(run.stderr.contains("No space left on device"), "{}", run.stderr);
+    assert!(run.stderr.contains(arg(&link)), "the path is named: {}", run.stderr);
+    assert!(!run.stdout.contains("wrote"), "{}", run.stdout);
     assert!(fs::symlink_metadata(&link).unwrap().file_type().is_symlink(), "the link is still a link");
     assert!(is_char_device(Path::new("/dev/full")), "/dev/full is still a device");
     assert_eq!(names_in(dir.path()), ["arm.toml"], "no temporary file left");
@@ -53,7 +54,7 @@ fn a_device_node_is_written_to_and_never_replaced() {
     let made = Command::new("mknod").args([arg(&node), "c", "1", "3"]).status().is_ok_and(|s| s.success());
     let link = dir.path().join("to-null.urdf");
     std::os::unix::fs::symlink("/dev/null", &link).unwrap();
-    let mut outs = vec![link.clone(), "/dev/null".into()];
+    let mut outs = vec![link.clone()];
     if made {
         outs.push(node.clone());
     }
@@ -72,9 +73,13 @@ fn a_device_node_is_written_to_and_never_replaced() {
 
 #[test]
 fn dev_stdout_is_a_stream_through_the_kernel_links() {
-    // /dev/stdout → /proc/self/fd/1 → the test's pipe: nothing to rename over
-    let run = denoc(["convert", "planar-2r", "--to", "toml", "--out", "/dev/stdout"]).expect_code(0);
-    assert_eq!(run.stdout, planar_toml() + "wrote /dev/stdout (toml, 2 joints)\n");
+    // link → /dev/stdout → /proc/self/fd/1 → the test's pipe: nothing to rename over
+    let dir = tempfile::tempdir().unwrap();
+    let link = dir.path().join("out.toml");
+    std::os::unix::fs::symlink("/dev/stdout", &link).unwrap();
+    let run = denoc(["convert", "planar-2r", "--to", "toml", "--out", arg(&link)]).expect_code(0);
+    assert_eq!(run.stdout, format!("{}wrote {} (toml, 2 joints)\n", planar_toml(), arg(&link)));
+    assert!(fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
 }
 
 #[test]
@@ -82,12 +87,18 @@ fn a_fifo_receives_the_bytes_and_stays_a_fifo() {
     let dir = tempfile::tempdir().unwrap();
     let fifo = dir.path().join("pipe.toml");
     assert!(Command::new("mkfifo").arg(&fifo).status().unwrap().success());
-    let reader = {
-        let fifo = fifo.clone();
-        std::thread::spawn(move || fs::read_to_string(fifo).unwrap())
-    };
+    // opened for reading and writing, a FIFO never blocks (Linux): denoc's write goes into
+    // its buffer, and a denoc that renamed over the FIFO instead fails the test, not hangs it
+    let mut end = fs::OpenOptions::new().read(true).write(true).open(&fifo).unwrap();
     denoc(["convert", "planar-2r", "--to", "toml", "--out", arg(&fifo)]).expect_code(0);
-    assert_eq!(reader.join().unwrap(), planar_toml());
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let mut buf = vec![0u8; 1 << 16];
+        let n = std::io::Read::read(&mut end, &mut buf).unwrap();
+        tx.send(String::from_utf8_lossy(&buf[..n]).into_owned()).unwrap();
+    });
+    let got = rx.recv_timeout(std::time::Duration::from_secs(10)).expect("denoc wrote into the FIFO");
+    assert_eq!(got, planar_toml());
     assert!(fs::metadata(&fifo).unwrap().file_type().is_fifo());
     assert_eq!(names_in(dir.path()), ["pipe.toml"]);
 }

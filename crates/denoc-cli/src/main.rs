@@ -92,6 +92,11 @@ enum Command {
     Info {
         #[arg(help = MODEL_HELP)]
         model: String,
+        /// Frame of the mass centres and inertias: `written` = the frame the file gives them in
+        /// (DH frame i of a DH table, the URDF or TOML link frame), `joint` = the compiled frame
+        /// the kernels use (origin on joint axis i, z along it)
+        #[arg(long, value_enum, default_value = "written")]
+        frame: cmd::info::Frame,
     },
     /// Compute the GIM, Coriolis matrix, gravity, inverse and forward dynamics at a state
     #[command(
@@ -285,9 +290,9 @@ fn run(cli: Cli) -> anyhow::Result<bool> {
         Command::Check { model, deny_warnings } => {
             cmd::check::run(&model, &LoadOptions { tip: cli.tip.clone() }, deny_warnings)
         }
-        Command::Info { model } => {
+        Command::Info { model, frame } => {
             let (spec, robot) = load::robot(&model, tip)?;
-            print!("{}", cmd::info::report(&spec, &robot));
+            print!("{}", cmd::info::report(&spec, &robot, frame));
             Ok(true)
         }
         Command::Dynamics(a) => {

@@ -8,7 +8,7 @@ use std::fmt::Write;
 
 /// The report printed by `denoc info` for a validated model and the spec it came from (every
 /// name from the file escaped: table cells by [`Table`], the rest here).
-pub fn report(spec: &RobotSpec, robot: &Robot) -> String {
+pub fn report(spec: &RobotSpec, robot: &Robot, frame: Frame) -> String {
     let mut out = String::new();
     let _ = writeln!(
         out,
@@ -27,8 +27,14 @@ pub fn report(spec: &RobotSpec, robot: &Robot) -> String {
     if let Some(dh) = &spec.dh {
         out.push_str(&dh_table(dh));
     }
-    out.push_str("\nLinks (mass kg, mass centre m in the link frame, inertia kg·m² about the mass centre)\n");
-    out.push_str(&links(spec));
+    let _ = writeln!(
+        out,
+        "\nLinks (mass kg; mass centre m and inertia kg·m² about the mass centre, in {}; --frame {} for {})",
+        frame.describe(spec),
+        frame.other().name(),
+        frame.other().describe(spec)
+    );
+    out.push_str(&links(spec, robot, frame));
     out.push_str("\nConsistency (principal moments of inertia about the mass centre, kg·m²)\n");
     out.push_str(&consistency(spec));
     out
@@ -97,7 +103,43 @@ fn dh_table(dh: &denoc::model::DhTable) -> String {
     )
 }
 
-fn links(spec: &RobotSpec) -> String {
+/// The frame `info` gives mass properties in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Frame {
+    /// The frame the model file writes them in.
+    Written,
+    /// The compiled frame of the kernels: origin on joint axis i, z along it.
+    Joint,
+}
+
+impl Frame {
+    fn name(self) -> &'static str {
+        match self {
+            Frame::Written => "written",
+            Frame::Joint => "joint",
+        }
+    }
+    fn other(self) -> Frame {
+        match self {
+            Frame::Written => Frame::Joint,
+            Frame::Joint => Frame::Written,
+        }
+    }
+    fn describe(self, spec: &RobotSpec) -> &'static str {
+        match (self, spec.dh.as_ref().map(|d| d.convention)) {
+            (Frame::Joint, _) => "the joint frame (origin on joint axis i, z along it, as the kernels use)",
+            (Frame::Written, Some(DhConvention::Standard)) => {
+                "DH frame i as the file writes them (standard DH: at the distal joint)"
+            }
+            (Frame::Written, Some(DhConvention::Modified)) => {
+                "DH frame i as the file writes them (modified DH: on joint axis i)"
+            }
+            (Frame::Written, None) => "the link frame as the file writes them",
+        }
+    }
+}
+
+fn links(spec: &RobotSpec, robot: &Robot, frame: Frame) -> String {
     let mut t = Table::new(&[
         ("#", Align::Right),
         ("name", Align::Left),
@@ -111,12 +153,17 @@ fn links(spec: &RobotSpec) -> String {
         ("Iyz", Align::Right),
     ]);
     for (i, l) in spec.links.iter().enumerate() {
-        let k = &l.inertial.inertia;
+        let inertial = match (frame, &spec.dh) {
+            (Frame::Joint, _) => robot.links()[i].inertial.clone(),
+            (Frame::Written, Some(dh)) => dh.inertial_as_written(i, &l.inertial),
+            (Frame::Written, None) => l.inertial.clone(),
+        };
+        let k = &inertial.inertia;
         t.row(vec![
             (i + 1).to_string(),
             l.name.clone(),
-            num(l.inertial.mass),
-            triple(l.inertial.com.to_array()),
+            num(inertial.mass),
+            triple(inertial.com.to_array()),
             num(k.xx),
             num(k.yy),
             num(k.zz),

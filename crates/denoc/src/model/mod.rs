@@ -5,6 +5,7 @@
 //! compiles it into the immutable form the kernels read.
 
 pub mod dh;
+mod lines;
 mod lump;
 mod robot;
 pub mod samples;

@@ -48,13 +48,24 @@
 
 use super::samples::STANDARD_GRAVITY;
 use super::{Inertial, JointSpec, Limits, LinkSpec, Robot, RobotSpec};
+use crate::model::lines::LineIndex;
 use crate::spatial::{JointKind, Mat3, Sym3, TwistPropagation, Vec3};
+use crate::text::{round_trip, truncated, xml_escape};
 use crate::{Error, Result};
+use prescan::{Outline, QUOTE};
 use std::collections::{HashMap, VecDeque};
 use std::fmt::Write as _;
 use urdf_rs::JointType;
 
 mod diagnose;
+mod prescan;
+
+pub use prescan::{MAX_BYTES, MAX_DEPTH, MAX_ELEMENTS, MAX_LINKS};
+
+/// Longest message text quoted from a reader (characters).
+const MESSAGE: usize = 300;
+/// Most names listed in one message; the rest are counted ("and N more").
+const NAMES: usize = 10;
 
 /// Parse URDF text into the spec of the serial chain from the root link to a tip (see the
 /// [module documentation](self) for the rules: tip choice, fixed-joint merging, lumping of
@@ -89,15 +100,18 @@ mod diagnose;
 /// ```
 pub fn parse_str(text: &str, source: &str, tip: Option<&str>) -> Result<RobotSpec> {
     let err = |line: Option<usize>, message: String| Error::Parse { file: source.to_string(), line, message };
-    let urdf = urdf_rs::read_from_string(text).map_err(|e| match diagnose::diagnose(text) {
-        Some((line, message)) => err(Some(line), message),
-        None => err(None, format!("not a readable URDF: {e}")),
+    let lines = LineIndex::new(text);
+    let outline = prescan::prescan(text, &lines, source)?;
+    let patched = outline.with_default_velocity(text);
+    let urdf = urdf_rs::read_from_string(&patched).map_err(|e| match diagnose::diagnose(text, &lines) {
+        Some((line, message)) => err(Some(line), truncated(&message, MESSAGE)),
+        None => err(None, format!("not a readable URDF: {}", truncated(&e.to_string(), MESSAGE))),
     })?;
-    check_numbers(&urdf, text, source)?;
-    let tree = Tree::new(&urdf, text, source)?;
+    check_numbers(&urdf, &outline, source)?;
+    let tree = Tree::new(&urdf, &outline, source)?;
     let path = tree.chain(tip).map_err(|m| err(None, m))?;
     for &j in &path {
-        refuse_unsupported(&urdf.joints[j]).map_err(|m| err(line_of(text, "joint", &urdf.joints[j].name), m))?;
+        refuse_unsupported(&urdf.joints[j]).map_err(|m| err(outline.line("joint", &urdf.joints[j].name), m))?;
     }
     Ok(tree.build(&path, source))
 }
@@ -124,8 +138,8 @@ pub fn to_string(robot: &Robot) -> String {
     // `write!` to a String cannot fail.
     let _ = writeln!(out, "<?xml version=\"1.0\"?>");
     let _ = writeln!(out, "<!-- written by denoc: link frames are the joint frames, every joint axis is z -->");
-    let _ = writeln!(out, "<robot name=\"{}\">", escape(robot.name()));
-    let _ = writeln!(out, "  <link name=\"{}\"/>", escape(&base));
+    let _ = writeln!(out, "<robot name=\"{}\">", xml_escape(robot.name()));
+    let _ = writeln!(out, "  <link name=\"{}\"/>", xml_escape(&base));
     let mut parent = base;
     for (joint, link) in robot.joints().iter().zip(robot.links()) {
         let kind = match (joint.kind, joint.limits) {
@@ -134,9 +148,9 @@ pub fn to_string(robot: &Robot) -> String {
             (JointKind::Prismatic, _) => "prismatic",
         };
         let p = &joint.placement;
-        let _ = writeln!(out, "  <joint name=\"{}\" type=\"{kind}\">", escape(&joint.name));
-        let _ = writeln!(out, "    <parent link=\"{}\"/>", escape(&parent));
-        let _ = writeln!(out, "    <child link=\"{}\"/>", escape(&link.name));
+        let _ = writeln!(out, "  <joint name=\"{}\" type=\"{kind}\">", xml_escape(&joint.name));
+        let _ = writeln!(out, "    <parent link=\"{}\"/>", xml_escape(&parent));
+        let _ = writeln!(out, "    <child link=\"{}\"/>", xml_escape(&link.name));
         let _ = writeln!(
             out,
             "    <origin xyz=\"{}\" rpy=\"{}\"/>",
@@ -145,23 +159,27 @@ pub fn to_string(robot: &Robot) -> String {
         );
         let _ = writeln!(out, "    <axis xyz=\"0 0 1\"/>");
         if let Some(l) = joint.limits {
-            let _ = writeln!(
-                out,
-                "    <limit lower=\"{:?}\" upper=\"{:?}\" effort=\"{:?}\" velocity=\"{:?}\"/>",
-                l.lower, l.upper, l.effort, l.velocity
-            );
+            // only what is known: an effort or velocity limit of 0 means "unknown" in
+            // `Limits`, and written as 0 a reader would take it for a real limit
+            let mut limit = format!("lower=\"{}\" upper=\"{}\"", round_trip(l.lower), round_trip(l.upper));
+            for (key, v) in [("effort", l.effort), ("velocity", l.velocity)] {
+                if v != 0.0 {
+                    let _ = write!(limit, " {key}=\"{}\"", round_trip(v));
+                }
+            }
+            let _ = writeln!(out, "    <limit {limit}/>");
         }
         let _ = writeln!(out, "  </joint>");
         let i = &link.inertial;
-        let _ = writeln!(out, "  <link name=\"{}\">", escape(&link.name));
+        let _ = writeln!(out, "  <link name=\"{}\">", xml_escape(&link.name));
         let _ = writeln!(out, "    <inertial>");
         let _ = writeln!(out, "      <origin xyz=\"{}\" rpy=\"0 0 0\"/>", triple(&i.com.to_array()));
-        let _ = writeln!(out, "      <mass value=\"{:?}\"/>", i.mass);
+        let _ = writeln!(out, "      <mass value=\"{}\"/>", round_trip(i.mass));
         let t = &i.inertia;
+        let [xx, xy, xz, yy, yz, zz] = [t.xx, t.xy, t.xz, t.yy, t.yz, t.zz].map(round_trip);
         let _ = writeln!(
             out,
-            "      <inertia ixx=\"{:?}\" ixy=\"{:?}\" ixz=\"{:?}\" iyy=\"{:?}\" iyz=\"{:?}\" izz=\"{:?}\"/>",
-            t.xx, t.xy, t.xz, t.yy, t.yz, t.zz
+            "      <inertia ixx=\"{xx}\" ixy=\"{xy}\" ixz=\"{xz}\" iyy=\"{yy}\" iyz=\"{yz}\" izz=\"{zz}\"/>"
         );
         let _ = writeln!(out, "    </inertial>");
         let _ = writeln!(out, "  </link>");
@@ -173,12 +191,7 @@ pub fn to_string(robot: &Robot) -> String {
 
 /// Three numbers in shortest round-trip form, space separated.
 fn triple(v: &[f64; 3]) -> String {
-    format!("{:?} {:?} {:?}", v[0], v[1], v[2])
-}
-
-/// Text safe inside an XML attribute value.
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;").replace('\'', "&apos;")
+    format!("{} {} {}", round_trip(v[0]), round_trip(v[1]), round_trip(v[2]))
 }
 
 /// The link/joint structure of a URDF, checked to be a tree with one root.
@@ -199,7 +212,7 @@ struct Tree<'u> {
 impl<'u> Tree<'u> {
     /// Index the links and joints; refuse duplicates, dangling references, several roots,
     /// links with two parents and cycles.
-    fn new(urdf: &'u urdf_rs::Robot, text: &str, source: &str) -> Result<Tree<'u>> {
+    fn new(urdf: &'u urdf_rs::Robot, outline: &Outline, source: &str) -> Result<Tree<'u>> {
         let err = |line: Option<usize>, message: String| Error::Parse { file: source.to_string(), line, message };
         if urdf.links.is_empty() {
             return Err(err(None, "the URDF defines no <link>".into()));
@@ -207,13 +220,15 @@ impl<'u> Tree<'u> {
         let mut index = HashMap::new();
         for (k, l) in urdf.links.iter().enumerate() {
             if index.insert(l.name.as_str(), k).is_some() {
-                return Err(err(line_of(text, "link", &l.name), format!("link name '{}' is used twice", l.name)));
+                let line = outline.lines("link", &l.name).get(1).copied();
+                return Err(err(line, format!("link name {} is used twice", quote(&l.name))));
             }
         }
         let mut joint_names = HashMap::new();
         for j in &urdf.joints {
             if joint_names.insert(j.name.as_str(), ()).is_some() {
-                return Err(err(line_of(text, "joint", &j.name), format!("joint name '{}' is used twice", j.name)));
+                let line = outline.lines("joint", &j.name).get(1).copied();
+                return Err(err(line, format!("joint name {} is used twice", quote(&j.name))));
             }
         }
         let n = urdf.links.len();
@@ -221,7 +236,7 @@ impl<'u> Tree<'u> {
         let mut children = vec![Vec::new(); n];
         let mut ends = Vec::with_capacity(urdf.joints.len());
         for (k, j) in urdf.joints.iter().enumerate() {
-            let line = line_of(text, "joint", &j.name);
+            let line = outline.line("joint", &j.name);
             let find = |role: &str, name: &str| {
                 index.get(name).copied().ok_or_else(|| {
                     err(
@@ -516,11 +531,11 @@ fn lumped(pieces: &[Piece]) -> Inertial {
 
 /// Refuse non-finite numbers anywhere in the file and negative masses, naming the link or
 /// joint and the field.
-fn check_numbers(urdf: &urdf_rs::Robot, text: &str, source: &str) -> Result<()> {
+fn check_numbers(urdf: &urdf_rs::Robot, outline: &Outline, source: &str) -> Result<()> {
     let bad = |tag: &str, name: &str, message: String| Error::Parse {
         file: source.to_string(),
-        line: line_of(text, tag, name),
-        message: format!("{tag} '{name}': {message}"),
+        line: outline.line(tag, name),
+        message: format!("{tag} {}: {message}", quote(name)),
     };
     let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
     let not_finite =
@@ -556,48 +571,31 @@ fn check_numbers(urdf: &urdf_rs::Robot, text: &str, source: &str) -> Result<()> 
                 return Err(bad("joint", &j.name, not_finite(field, v)));
             }
         }
+        for (field, v) in [("effort", l.effort), ("velocity", l.velocity)] {
+            if v < 0.0 {
+                return Err(bad(
+                    "joint",
+                    &j.name,
+                    format!("<limit {field}> {v} is negative: a limit of {field} is a magnitude (0 or more)"),
+                ));
+            }
+        }
     }
     Ok(())
 }
 
-/// Names quoted and comma separated, for messages.
-fn names<'a>(it: impl Iterator<Item = &'a String>) -> String {
-    it.map(|n| format!("'{n}'")).collect::<Vec<_>>().join(", ")
+/// Names quoted and comma separated, for messages: at most [`NAMES`] of them, each cut to
+/// [`QUOTE`] characters, the rest counted.
+fn names<'a>(mut it: impl Iterator<Item = &'a String>) -> String {
+    let mut out = it.by_ref().take(NAMES).map(|n| quote(n)).collect::<Vec<_>>().join(", ");
+    let rest = it.count();
+    if rest > 0 {
+        let _ = write!(out, " and {rest} more");
+    }
+    out
 }
 
-/// 1-based line of the element `<tag ... name="name" ...>` in `text`, if it can be found by
-/// a plain text search (a hint for messages, not a parser).
-fn line_of(text: &str, tag: &str, name: &str) -> Option<usize> {
-    let open = format!("<{tag}");
-    let mut from = 0;
-    while let Some(k) = text[from..].find(&open) {
-        let start = from + k;
-        let rest = &text[start + open.len()..];
-        from = start + open.len();
-        if !rest.starts_with(char::is_whitespace) {
-            continue;
-        }
-        let head = &rest[..rest.find('>').unwrap_or(rest.len())];
-        if attribute(head, "name") == Some(name) {
-            return Some(text[..start].matches('\n').count() + 1);
-        }
-    }
-    None
-}
-
-/// The value of attribute `key` in the text of an element's start tag.
-fn attribute<'a>(head: &'a str, key: &str) -> Option<&'a str> {
-    let mut rest = head;
-    while let Some(k) = rest.find(key) {
-        let preceded_by_space = rest[..k].ends_with(char::is_whitespace);
-        let after = rest[k + key.len()..].trim_start();
-        rest = &rest[k + key.len()..];
-        let Some(value) = after.strip_prefix('=').map(str::trim_start) else { continue };
-        let Some(quote) = value.chars().next().filter(|&q| q == '"' || q == '\'') else { continue };
-        if preceded_by_space {
-            let inner = &value[1..];
-            return inner.find(quote).map(|e| &inner[..e]);
-        }
-    }
-    None
+/// A name from the file in quotes, cut to [`QUOTE`] characters.
+fn quote(name: &str) -> String {
+    format!("'{}'", truncated(name, QUOTE))
 }

@@ -7,17 +7,18 @@
 //! attribute and the enclosing link or joint. It only explains: what is accepted is decided
 //! by urdf-rs.
 
+use crate::model::lines::LineIndex;
 use quick_xml::events::{BytesStart, Event};
 use quick_xml::Reader;
 
 /// What urdf-rs requires of one element, by its path below `<robot>` (`visual` and
 /// `collision` both written as `shape`).
-struct Rule {
+pub(super) struct Rule {
     path: &'static str,
     /// Attributes that must be present.
     required: &'static [&'static str],
     /// Numeric attributes and how many numbers each holds.
-    numbers: &'static [(&'static str, usize)],
+    pub(super) numbers: &'static [(&'static str, usize)],
     /// Child elements that must be present.
     children: &'static [&'static str],
 }
@@ -64,7 +65,7 @@ const RULES: &[Rule] = &[
     rule("joint/parent", &["link"], &[], &[]),
     rule("joint/child", &["link"], &[], &[]),
     rule("joint/axis", &["xyz"], &[("xyz", 3)], &[]),
-    rule("joint/limit", &["velocity"], &[("lower", 1), ("upper", 1), ("effort", 1), ("velocity", 1)], &[]),
+    rule("joint/limit", &[], &[("lower", 1), ("upper", 1), ("effort", 1), ("velocity", 1)], &[]),
     rule("joint/mimic", &["joint"], &[("multiplier", 1), ("offset", 1)], &[]),
     rule("joint/calibration", &[], &[("rising", 1), ("falling", 1)], &[]),
     rule("joint/dynamics", &[], &[("damping", 1), ("friction", 1)], &[]),
@@ -89,16 +90,13 @@ struct Open {
 
 /// The first problem of `text` as (1-based line, message), or `None` when this check finds
 /// nothing (the caller then reports urdf-rs's own message).
-pub(super) fn diagnose(text: &str) -> Option<(usize, String)> {
-    scan(text).err()
+pub(super) fn diagnose(text: &str, lines: &LineIndex) -> Option<(usize, String)> {
+    scan(text, lines).err()
 }
 
 /// Read `text` element by element; `Err` holds the first problem.
-fn scan(text: &str) -> Result<(), (usize, String)> {
-    let line_at = |pos: u64| {
-        let pos = usize::try_from(pos).unwrap_or(text.len()).min(text.len());
-        text.as_bytes()[..pos].iter().filter(|&&b| b == b'\n').count() + 1
-    };
+fn scan(text: &str, lines: &LineIndex) -> Result<(), (usize, String)> {
+    let line_at = |pos: u64| lines.line(usize::try_from(pos).unwrap_or(usize::MAX));
     let mut reader = Reader::from_str(text);
     let mut stack: Vec<Open> = Vec::new();
     let mut seen_element = false;
@@ -194,13 +192,16 @@ fn end(stack: &mut Vec<Open>) -> Result<(), (usize, String)> {
 
 /// The rule of element `name` opened inside `stack` (whose first entry is `<robot>`).
 fn rule_for(stack: &[Open], name: &str) -> Option<&'static Rule> {
-    let shape = |n: &str| if n == "visual" || n == "collision" { "shape".to_string() } else { n.to_string() };
-    let mut parts: Vec<String> = stack.iter().skip(1).map(|o| shape(&o.name)).collect();
-    parts.push(shape(name));
-    let path = parts.join("/");
     if stack.is_empty() {
         return None;
     }
+    rule_at(stack.iter().skip(1).map(|o| o.name.as_str()).chain(std::iter::once(name)))
+}
+
+/// The rule of the element at `path`, the element names below `<robot>` (outermost first).
+pub(super) fn rule_at<'a>(path: impl Iterator<Item = &'a str>) -> Option<&'static Rule> {
+    let shape = |n: &'a str| if n == "visual" || n == "collision" { "shape" } else { n };
+    let path = path.map(shape).collect::<Vec<_>>().join("/");
     RULES.iter().find(|r| r.path == path)
 }
 

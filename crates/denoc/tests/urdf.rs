@@ -637,3 +637,170 @@ fn export_escapes_names() {
     assert_eq!(back.joints()[0].name, "j&1");
     assert_eq!(back.links()[0].name, "l'1");
 }
+
+#[test]
+fn export_writes_only_the_limits_it_knows() {
+    // PUMA 560: position limits, no velocity or effort limits (0 = unknown in `Limits`)
+    let puma = model::bundled("puma560").unwrap();
+    assert!(puma.joints().iter().all(|j| j.limits.is_some_and(|l| l.velocity == 0.0 && l.effort == 0.0)));
+    let text = urdf::to_string(&puma);
+    assert_eq!(text.matches("<limit ").count(), 6, "{text}");
+    assert!(!text.contains("effort=") && !text.contains("velocity="), "unknown limits written:\n{text}");
+    let back = round_trip(&puma);
+    for (x, y) in back.joints().iter().zip(puma.joints()) {
+        assert_eq!(x.limits, y.limits, "joint {}", y.name);
+    }
+    // known ones are written
+    let mut spec = puma.to_spec();
+    spec.joints[0].limits = Some(model::Limits { lower: -1.0, upper: 1.0, velocity: 2.5, effort: 0.0 });
+    let text = urdf::to_string(&Robot::new(spec).unwrap());
+    assert!(text.contains(r#"<limit lower="-1" upper="1" velocity="2.5"/>"#), "{text}");
+}
+
+// ---------- hostile and broken input ----------
+
+/// `<robot>` with a base, one moving link `l1` named `name` and `extra` inside robot.
+fn one_joint(name: &str, limit: &str) -> String {
+    robot_xml(&[
+        r#"<link name="base"/>"#.into(),
+        link(name, 1.0, "0 0 0", [0.1, 0.1, 0.1]),
+        joint("j1", "revolute", "base", name, limit),
+    ])
+}
+
+#[test]
+fn deep_nesting_is_refused_before_any_recursive_reader_runs() {
+    // 32 000 levels overflowed the stack inside urdf-rs (an abort); now a TooLarge error in
+    // a test thread's 2 MB stack
+    for depth in [300usize, 32_000, 200_000] {
+        let text =
+            format!("<robot name=\"x\"><link name=\"a\"/>{}{}</robot>", "<b>".repeat(depth), "</b>".repeat(depth));
+        match parse(&text, None) {
+            Err(Error::TooLarge { size, limit, unit, .. }) => {
+                assert_eq!((size, limit, unit), (depth as u64 + 1, urdf::MAX_DEPTH, "levels"), "depth {depth}");
+            }
+            other => panic!("depth {depth}: {other:?}"),
+        }
+    }
+    // the limit itself is read (by urdf-rs, recursively) in a 2 MB thread
+    let depth = urdf::MAX_DEPTH as usize - 1;
+    let text = format!(
+        "<robot name=\"x\"><link name=\"base\"/>{}{}{}</robot>",
+        "<b>".repeat(depth),
+        "</b>".repeat(depth),
+        link("l1", 1.0, "0 0 0", [0.1, 0.1, 0.1]) + &joint("j1", "continuous", "base", "l1", "")
+    );
+    assert_eq!(parse(&text, None).unwrap().joints.len(), 1);
+}
+
+#[test]
+fn sizes_and_counts_are_bounded_up_front() {
+    let too_large = |text: &str| match parse(text, None) {
+        Err(Error::TooLarge { size, limit, unit, .. }) => (size, limit, unit),
+        other => panic!("{other:?}"),
+    };
+    let big = format!("<robot name=\"x\">{}</robot>", " ".repeat(model::MAX_MODEL_BYTES as usize));
+    assert_eq!(too_large(&big), (big.len() as u64, model::MAX_MODEL_BYTES, "bytes"));
+    let n = urdf::MAX_ELEMENTS as usize;
+    let many = format!("<robot name=\"x\"><link name=\"a\">{}</link></robot>", "<b/>".repeat(n));
+    assert_eq!(too_large(&many), (n as u64 + 2, urdf::MAX_ELEMENTS, "XML elements"));
+    let n = model::MAX_LINKS as usize + 1;
+    let links: String = (0..n).map(|k| format!("<link name=\"l{k}\"/>")).collect();
+    assert_eq!(too_large(&format!("<robot name=\"x\">{links}</robot>")), (n as u64, model::MAX_LINKS, "links"));
+}
+
+#[test]
+fn many_joints_load_and_are_located_by_line() {
+    // 8 000 joints took 12 s (a text search per joint for its line); one line index now
+    let n = 8_000;
+    let mut parts = vec![r#"<link name="l0"/>"#.to_string()];
+    for k in 1..=n {
+        parts.push(link(&format!("l{k}"), 1.0, "0 0 0.05", [0.01, 0.01, 0.01]));
+        parts.push(joint(&format!("j{k}"), "continuous", &format!("l{}", k - 1), &format!("l{k}"), ""));
+    }
+    let text = robot_xml(&parts);
+    assert_eq!(parse(&text, None).unwrap().joints.len(), n);
+    // the last joint named twice: the message points at the second one
+    parts.push(joint(&format!("j{n}"), "fixed", &format!("l{n}"), "l0", ""));
+    let text = robot_xml(&parts);
+    let (line, message) = parse_message(&text, None);
+    assert!(message.contains(&format!("joint name 'j{n}' is used twice")), "{message}");
+    assert_eq!(line, Some(text.lines().count() - 1));
+}
+
+#[test]
+fn the_root_element_must_be_robot() {
+    let text = one_joint("l1", "").replace("<robot ", "<model ").replace("</robot>", "</model>");
+    let (line, message) = parse_message(&text, None);
+    assert_eq!(line, Some(1));
+    assert!(message.contains("<model>"), "{message}");
+}
+
+#[test]
+fn negative_effort_and_velocity_limits_are_refused() {
+    for (limit, field) in [
+        (r#"<limit lower="-1" upper="1" effort="-5" velocity="1"/>"#, "effort"),
+        (r#"<limit velocity="-0.5"/>"#, "velocity"),
+    ] {
+        let text = one_joint("l1", limit);
+        let (line, message) = parse_message(&text, None);
+        assert_eq!(line, line_of(&text, "<joint"), "{message}");
+        assert!(message.contains("joint 'j1'") && message.contains(&format!("<limit {field}>")), "{message}");
+    }
+}
+
+#[test]
+fn control_characters_are_refused_at_their_place() {
+    // raw bytes XML forbids: the line and column of the byte itself (urdf-rs said 1:49)
+    for c in ['\0', '\u{1b}', '\u{7}'] {
+        let text = one_joint(&format!("l{c}1"), "");
+        let (line, message) = parse_message(&text, None);
+        let want = line_of(&text, &format!("l{c}1")).unwrap();
+        let column = text.lines().nth(want - 1).unwrap().find(c).unwrap() + 1;
+        assert_eq!(line, Some(want), "{message}");
+        assert!(message.starts_with(&format!("column {column}: ")), "{message}");
+        assert!(message.contains(&format!("U+{:04X}", c as u32)), "{message}");
+    }
+    // in names, as character references or raw (DEL, C1): element and field named
+    for (written, code) in [("&#27;", "U+001B"), ("&#x85;", "U+0085"), ("\u{7f}", "U+007F"), ("\u{9b}", "U+009B")] {
+        let text = one_joint(&format!("l{written}1"), "");
+        let (line, message) = parse_message(&text, None);
+        assert_eq!(line, line_of(&text, "<link name=\"l"), "{message}");
+        assert!(
+            message.contains("<link name=") && message.contains("the name holds") && message.contains(code),
+            "{message}"
+        );
+        assert!(!message.chars().any(char::is_control), "the message itself is terminal-safe: {message:?}");
+    }
+}
+
+#[test]
+fn a_number_beyond_f64_is_called_out_of_range() {
+    let text = one_joint("l1", r#"<limit lower="-1e400" upper="1" velocity="1"/>"#);
+    let (line, message) = parse_message(&text, None);
+    assert_eq!(line, line_of(&text, "<limit"));
+    assert!(message.contains("joint 'j1'") && message.contains("-1e400 is out of range of f64"), "{message}");
+    // a written infinity is still "not finite", by field
+    let text = one_joint("l1", r#"<limit lower="-inf" upper="1" velocity="1"/>"#);
+    let (_, message) = parse_message(&text, None);
+    assert!(message.contains("<limit>") && message.contains("not finite"), "{message}");
+}
+
+#[test]
+fn messages_stay_short_for_huge_inputs() {
+    // 9 000 roots: ten are named, the rest counted
+    let links: String = (0..9_000).map(|k| format!("<link name=\"root{k}\"/>")).collect();
+    let (_, message) = parse_message(&format!("<robot name=\"x\">{links}</robot>"), None);
+    assert!(message.contains("'root9'") && message.contains("and 8990 more"), "{message}");
+    assert!(message.len() < 500, "{} bytes", message.len());
+    // a 200 000-character name used twice: quoted in part
+    let long = "x".repeat(200_000);
+    let text = robot_xml(&[format!("<link name=\"{long}\"/>"), format!("<link name=\"{long}\"/>")]);
+    let (line, message) = parse_message(&text, None);
+    assert_eq!(line, Some(3));
+    assert!(message.contains("199920 more characters") && message.len() < 300, "{} bytes", message.len());
+    // XML errors on one 200 kB line: the reader's message is cut
+    let text = format!("<robot name=\"x\"><link name=\"{long}\"></robot>");
+    let (_, message) = parse_message(&text, None);
+    assert!(message.len() < 500, "{} bytes: {}", message.len(), &message[..200]);
+}

@@ -92,6 +92,21 @@ pub fn toml_text(name: &str) -> Option<&'static str> {
     })
 }
 
+/// The text of a bundled model written in URDF (`None` for the TOML and planar models and
+/// unknown names); the loaders read it with a tip link.
+///
+/// ```
+/// let text = denoc::model::samples::urdf_text("ur5").unwrap();
+/// assert!(text.contains("<robot"));
+/// assert!(denoc::model::samples::urdf_text("puma560").is_none());
+/// ```
+pub fn urdf_text(name: &str) -> Option<&'static str> {
+    FILES.iter().find_map(|(n, file)| match file {
+        File::Urdf(text) if *n == name => Some(*text),
+        _ => None,
+    })
+}
+
 /// A planar arm of uniform rods (length a, mass m) moving in the vertical x-y plane of the
 /// base: joint axes along base z, gravity along −y. Each rod has its mass centre at its
 /// middle and inertia m a²/12 about it (standard DH, mass properties in the distal frame).

@@ -43,7 +43,6 @@ use crate::scalar::exact_cos_sin;
 use crate::spatial::{JointKind, Mat3, Sym3, TwistPropagation, Vec3};
 use crate::symbolic::{Atom, AtomNames, Poly};
 use crate::{Error, Result, Scalar};
-use std::path::Path;
 
 /// One named parameter of a [`SymbolicModel`].
 #[derive(Clone, Debug, PartialEq)]
@@ -157,18 +156,18 @@ impl SymbolicModel {
     /// assert!(ur5.symbols.is_empty());
     /// ```
     pub fn load(model: &str, options: &LoadOptions) -> Result<SymbolicModel> {
-        let path = Path::new(model);
-        let is_toml = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("toml"));
-        if path.is_file() && is_toml {
-            let text = std::fs::read_to_string(path).map_err(|source| Error::Io { path: path.into(), source })?;
-            return SymbolicModel::from_toml_str(&text, model);
-        }
-        if !path.is_file() {
-            if let Some(text) = samples::toml_text(model) {
-                return SymbolicModel::from_toml_str(text, &format!("bundled:{model}"));
+        let toml = match super::resolve(model)? {
+            super::Source::File { path, text, urdf: false } => Some((text, path)),
+            super::Source::Bundled(name) => {
+                samples::toml_text(&name).map(|t| (t.to_string(), format!("bundled:{name}")))
             }
-        }
-        Ok(SymbolicModel::from_robot(&super::load(model, options)?))
+            super::Source::File { .. } => None,
+        };
+        let Some((text, source)) = toml else { return Ok(SymbolicModel::from_robot(&super::load(model, options)?)) };
+        let symbolic = SymbolicModel::from_toml_str(&text, &source)?;
+        let last = symbolic.robot.links().last().map_or("", |l| l.name.as_str());
+        super::check_serial_tip(last, &source, options.tip.as_deref())?;
+        Ok(symbolic)
     }
 
     /// A numeric robot as a symbolic model without symbols: every number an exact constant

@@ -60,7 +60,7 @@ use urdf_rs::JointType;
 mod diagnose;
 mod prescan;
 
-pub use prescan::{MAX_BYTES, MAX_DEPTH, MAX_ELEMENTS, MAX_LINKS};
+pub use prescan::{MAX_DEPTH, MAX_ELEMENTS};
 
 /// Longest message text quoted from a reader (characters).
 const MESSAGE: usize = 300;

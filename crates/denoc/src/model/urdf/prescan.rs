@@ -11,22 +11,18 @@
 
 use super::diagnose::rule_at;
 use crate::model::lines::{describe, LineIndex};
+use crate::model::{MAX_LINKS, MAX_MODEL_BYTES};
 use crate::text::{control_character, terminal_safe, truncated};
 use crate::{Error, Result};
 use quick_xml::events::{BytesStart, Event};
 use quick_xml::Reader;
 use std::collections::HashMap;
 
-/// Largest URDF text accepted (bytes). The bundled URDFs are under 30 kB; geometry lives in
-/// mesh files, which are not read.
-pub const MAX_BYTES: u64 = 16 << 20;
 /// Deepest element nesting accepted. A URDF needs 5 levels (`robot/link/visual/geometry/mesh`);
 /// the recursive readers behind urdf-rs need about 1 kB of stack per level.
 pub const MAX_DEPTH: u64 = 256;
 /// Most XML elements accepted (urdf-rs reads about 10⁵ elements a second in a debug build).
 pub const MAX_ELEMENTS: u64 = 1_000_000;
-/// Most `<link>` (and, separately, `<joint>`) elements accepted.
-pub const MAX_LINKS: u64 = 10_000;
 
 /// Longest name or value quoted in a message (characters).
 pub(super) const QUOTE: usize = 80;
@@ -85,8 +81,8 @@ pub(super) fn prescan(text: &str, lines: &LineIndex, source: &str) -> Result<Out
         hint: None,
     };
     let bytes = text.len() as u64;
-    if bytes > MAX_BYTES {
-        return Err(too_large("the URDF text".into(), bytes, MAX_BYTES, "bytes"));
+    if bytes > MAX_MODEL_BYTES {
+        return Err(too_large("the URDF text".into(), bytes, MAX_MODEL_BYTES, "bytes"));
     }
     let parse = |offset: usize, message: String| {
         let (line, column) = lines.line_column(text, offset);

@@ -3,10 +3,12 @@
 //! [`Document`].
 
 use super::document::{name_problem, DhParams, DocLink, DocSymbol, Document, Form, FrameParams, Param};
-use super::schema::{DhToml, FileToml, LinkToml, Num, SNum, SVec};
+use super::schema::{DhToml, FileToml, LinkToml, Num, SNum, SVec, DATE_IS_NOT_A_NUMBER};
 use crate::model::dh::DhConvention;
-use crate::model::Limits;
+use crate::model::lines::{describe, LineIndex};
+use crate::model::{Limits, MAX_LINKS, MAX_MODEL_BYTES};
 use crate::spatial::{JointKind, Mat3, Vec3};
+use crate::text::{control_character, terminal_safe, truncated};
 use crate::{Error, Result};
 use std::collections::{BTreeMap, HashMap};
 use std::fmt;
@@ -48,6 +50,41 @@ impl Symbols {
     }
 }
 
+/// Longest text quoted from the file in a message (characters).
+const QUOTE: usize = 120;
+/// Longest message of the TOML deserializer passed on (characters).
+const MESSAGE: usize = 300;
+
+/// The key whose value starts at byte `start` (`mass` in `mass = 1979-05-27`, `xx` in
+/// `inertia = { xx = ... }`), read back from the text before it on the same line.
+fn key_before(text: &str, start: usize) -> Option<String> {
+    let before = text.get(..start)?;
+    let line = &before[before.rfind('\n').map_or(0, |k| k + 1)..];
+    let line = line.trim_end().strip_suffix('=')?.trim_end();
+    let key: String = line
+        .chars()
+        .rev()
+        .take_while(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.'))
+        .collect::<Vec<_>>()
+        .into_iter()
+        .rev()
+        .collect();
+    (!key.is_empty()).then(|| truncated(&key, QUOTE))
+}
+
+/// The number literal around byte `at` (TOML points into it, not at its start), with the
+/// byte where it starts.
+fn number_at(text: &str, at: usize) -> (usize, &str) {
+    let is_number = |c: char| c.is_ascii_digit() || matches!(c, 'e' | 'E' | '+' | '-' | '.' | '_');
+    let at = at.min(text.len());
+    if !text.is_char_boundary(at) {
+        return (at, "");
+    }
+    let start = text[..at].char_indices().rev().take_while(|&(_, c)| is_number(c)).last().map_or(at, |(k, _)| k);
+    let end = text[at..].find(|c: char| !is_number(c)).map_or(text.len(), |k| at + k);
+    (start, &text[start..end])
+}
+
 /// Where a number sits, for messages: a link's field or a model-level field.
 #[derive(Clone, Copy)]
 struct At<'a> {
@@ -68,26 +105,61 @@ impl fmt::Display for At<'_> {
 struct Ctx<'a> {
     text: &'a str,
     source: &'a str,
+    lines: LineIndex,
 }
 
 impl Ctx<'_> {
     fn line_of(&self, offset: usize) -> usize {
-        let end = offset.min(self.text.len());
-        self.text.as_bytes()[..end].iter().filter(|&&b| b == b'\n').count() + 1
+        self.lines.line(offset)
     }
 
     fn err(&self, span: Option<Range<usize>>, message: String) -> Error {
         Error::Parse { file: self.source.to_string(), line: span.map(|s| self.line_of(s.start)), message }
     }
 
-    /// A syntax or type error from the TOML deserializer, with its line and that line's text.
+    /// A syntax or type error from the TOML deserializer, with its line and that line's text (cut to [`QUOTE`] characters, control characters escaped).
     fn toml_error(&self, e: &toml::de::Error) -> Error {
-        let message = e.message().trim().replace('\n', "; ");
+        let message = truncated(&e.message().trim().replace('\n', "; "), MESSAGE);
         let Some(span) = e.span() else { return self.err(None, message) };
         let line = self.line_of(span.start);
-        let text = self.text.lines().nth(line - 1).unwrap_or("").trim();
-        let message = if text.is_empty() { message } else { format!("{message} (in `{text}`)") };
+        let line_text = self.text.lines().nth(line - 1).unwrap_or("").trim();
+        let value = self.text.get(span.clone()).unwrap_or("").trim();
+        let (number_start, number) = number_at(self.text, span.start);
+        let message = if message == DATE_IS_NOT_A_NUMBER || message.starts_with("invalid type: map") {
+            match key_before(self.text, span.start) {
+                Some(key) => format!("field '{key}': {value} is a date, and a date is not a number"),
+                None => format!("{value} is a date, and a date is not a number"),
+            }
+        } else if number.parse::<f64>().is_ok_and(f64::is_infinite) && !number.to_ascii_lowercase().contains("inf") {
+            let key = key_before(self.text, number_start).map(|k| format!("field '{k}': ")).unwrap_or_default();
+            format!("{key}{} is out of range of f64 (magnitudes up to about 1.8e308)", truncated(number, QUOTE))
+        } else {
+            message
+        };
+        let message = if line_text.is_empty() {
+            message
+        } else {
+            format!("{message} (in `{}`)", truncated(&terminal_safe(line_text), QUOTE))
+        };
         Error::Parse { file: self.source.to_string(), line: Some(line), message }
+    }
+
+    /// A name from the file (model, base, link or joint): refused when it holds a control
+    /// character, which no URDF reader accepts and which would corrupt a terminal.
+    fn name(&self, name: &Spanned<String>, what: &str) -> Result<String> {
+        let text = name.get_ref();
+        if let Some((offset, c)) = control_character(text) {
+            return Err(self.err(
+                Some(name.span()),
+                format!(
+                    "{what} \"{}\" holds the control character {} at character {}: names must be printable text",
+                    truncated(&terminal_safe(text), QUOTE),
+                    describe(c),
+                    text[..offset].chars().count() + 1
+                ),
+            ));
+        }
+        Ok(text.clone())
     }
 
     /// A number that may be non-finite (checked later by validation), in a field that cannot
@@ -193,9 +265,19 @@ impl Ctx<'_> {
 
     /// Read the file into a [`Document`]: every check but the physics.
     fn read(&self, file: FileToml) -> Result<Document> {
-        let Some(name) = file.name.clone() else {
+        let Some(name) = &file.name else {
             return Err(self.err(None, "the model has no name: add `name = \"...\"` at the top of the file".into()));
         };
+        let name = self.name(name, "field 'name': the model name")?;
+        if file.link.len() as u64 > MAX_LINKS {
+            return Err(Error::TooLarge {
+                what: format!("{}: the [[link]] tables", self.source),
+                size: file.link.len() as u64,
+                limit: MAX_LINKS,
+                unit: "links",
+                hint: None,
+            });
+        }
         let model = At { link: None, field: "units" };
         if let Some(units) = &file.units {
             if !units.get_ref().eq_ignore_ascii_case("si") {
@@ -240,8 +322,16 @@ impl Ctx<'_> {
         let (mut dh_rows, mut frames) = (Vec::new(), Vec::new());
         for (i, spanned) in file.link.iter().enumerate() {
             let l = spanned.get_ref();
-            let link = l.name.clone().unwrap_or_else(|| format!("link{}", i + 1));
-            let joint = l.joint.clone().unwrap_or_else(|| format!("joint{}", i + 1));
+            let link = match &l.name {
+                Some(n) => self.name(n, &format!("link {}, field 'name': the link name", i + 1))?,
+                None => format!("link{}", i + 1),
+            };
+            let joint = match &l.joint {
+                Some(n) => {
+                    self.name(n, &format!("link '{}', field 'joint': the joint name", truncated(&link, QUOTE)))?
+                }
+                None => format!("joint{}", i + 1),
+            };
             let at = |field| At { link: Some(&link), field };
             let kind = match l.kind.get_ref().to_ascii_lowercase().as_str() {
                 "revolute" => JointKind::Revolute,
@@ -299,12 +389,24 @@ impl Ctx<'_> {
                     let lim = lim.get_ref();
                     // Positions and velocities of a revolute joint are angles.
                     let pos = |v: f64| if kind == JointKind::Revolute { angle(v) } else { v };
-                    Some(Limits {
+                    let limits = Limits {
                         lower: pos(self.num(&lim.lower, at("limits.lower"), NoSymbol::Other)?),
                         upper: pos(self.num(&lim.upper, at("limits.upper"), NoSymbol::Other)?),
                         velocity: pos(self.opt(&lim.velocity, at("limits.velocity"))?),
                         effort: self.opt(&lim.effort, at("limits.effort"))?,
-                    })
+                    };
+                    for (field, v, n) in [
+                        ("limits.velocity", limits.velocity, &lim.velocity),
+                        ("limits.effort", limits.effort, &lim.effort),
+                    ] {
+                        if v < 0.0 {
+                            return Err(self.err(
+                                n.as_ref().map(Spanned::span),
+                                format!("{}: {v} is negative: a limit of velocity or effort is a magnitude (0 or more; 0 means unknown)", at(field)),
+                            ));
+                        }
+                    }
+                    Some(limits)
                 }
             };
             links.push(DocLink { name: link.clone(), joint, kind, mass, com, inertia, limits });
@@ -312,7 +414,10 @@ impl Ctx<'_> {
         if let Some(table) = &file.symbols {
             self.defaults(table, &mut symbols)?;
         }
-        let base = file.base.unwrap_or_else(|| "base".to_string());
+        let base = match &file.base {
+            Some(b) => self.name(b, "field 'base': the base link name")?,
+            None => "base".to_string(),
+        };
         let form = match convention {
             Some(convention) => Form::Dh { convention, com_from_proximal, rows: dh_rows },
             None => Form::Frames(frames),
@@ -425,7 +530,29 @@ impl Ctx<'_> {
 
 /// Read a model file into a [`Document`] (numbers still values or symbols).
 pub(crate) fn parse_document(text: &str, source: &str) -> Result<Document> {
-    let ctx = Ctx { text, source };
+    if text.len() as u64 > MAX_MODEL_BYTES {
+        return Err(Error::TooLarge {
+            what: format!("{source}: the TOML text"),
+            size: text.len() as u64,
+            limit: MAX_MODEL_BYTES,
+            unit: "bytes",
+            hint: None,
+        });
+    }
+    let ctx = Ctx { text, source, lines: LineIndex::new(text) };
+    // TOML allows no control character but tab and newline (CR only before LF), anywhere:
+    // the deserializer would point at the start of the string holding it
+    let control = text.char_indices().find(|&(k, c)| {
+        (c.is_ascii_control() && !matches!(c, '\t' | '\n' | '\r')) || (c == '\r' && !text[k..].starts_with("\r\n"))
+    });
+    if let Some((offset, c)) = control {
+        let (line, column) = ctx.lines.line_column(text, offset);
+        return Err(Error::Parse {
+            file: source.to_string(),
+            line: Some(line),
+            message: format!("column {column}: the control character {} is not allowed in TOML", describe(c)),
+        });
+    }
     let file: FileToml = toml::from_str(text).map_err(|e| ctx.toml_error(&e))?;
     ctx.read(file)
 }

@@ -19,7 +19,7 @@ pub(super) enum Num {
 impl<'de> Deserialize<'de> for Num {
     fn deserialize<D: Deserializer<'de>>(deserializer: D) -> std::result::Result<Self, D::Error> {
         struct NumVisitor;
-        impl Visitor<'_> for NumVisitor {
+        impl<'v> Visitor<'v> for NumVisitor {
             type Value = Num;
             fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
                 f.write_str("a number")
@@ -36,10 +36,17 @@ impl<'de> Deserialize<'de> for Num {
             fn visit_str<E: de::Error>(self, v: &str) -> std::result::Result<Num, E> {
                 Ok(Num::Symbol(v.to_string()))
             }
+            // TOML dates and times reach serde as a map with one private key
+            fn visit_map<A: de::MapAccess<'v>>(self, _: A) -> std::result::Result<Num, A::Error> {
+                Err(de::Error::custom(DATE_IS_NOT_A_NUMBER))
+            }
         }
         deserializer.deserialize_any(NumVisitor)
     }
 }
+
+/// The message of a TOML date where a number belongs (the reader adds the field).
+pub(super) const DATE_IS_NOT_A_NUMBER: &str = "a date is not a number";
 
 pub(super) type SNum = Spanned<Num>;
 pub(super) type SVec = Spanned<Vec<SNum>>;
@@ -50,11 +57,11 @@ pub(super) type SVec = Spanned<Vec<SNum>>;
 pub(super) struct FileToml {
     /// Required; optional here so that its absence gets a message of ours (the deserializer
     /// would point at the first line of the file).
-    pub(super) name: Option<String>,
+    pub(super) name: Option<Spanned<String>>,
     pub(super) units: Option<Spanned<String>>,
     pub(super) angles: Option<Spanned<String>>,
     pub(super) gravity: Option<SVec>,
-    pub(super) base: Option<String>,
+    pub(super) base: Option<Spanned<String>>,
     /// Provenance: free text, kept in the file only.
     #[allow(dead_code)]
     pub(super) source: Option<BTreeMap<String, String>>,
@@ -75,8 +82,8 @@ pub(super) struct DhToml {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct LinkToml {
-    pub(super) name: Option<String>,
-    pub(super) joint: Option<String>,
+    pub(super) name: Option<Spanned<String>>,
+    pub(super) joint: Option<Spanned<String>>,
     #[serde(rename = "type")]
     pub(super) kind: Spanned<String>,
     // DH form

@@ -462,3 +462,82 @@ fn negative_mass_non_psd_inertia_and_zero_axis_are_validation_errors() {
     let problems = validation_problems(&text);
     assert!(problems.iter().any(|(j, f, m)| j == "j1" && f == "axis" && m.contains("zero length")), "{problems:?}");
 }
+
+// ---------- hostile and broken input ----------
+
+#[test]
+fn control_characters_in_names_are_refused_by_field() {
+    // escapes TOML allows in strings: C0, DEL, C1, in each kind of name
+    for (escape, code) in [("\\u0000", "U+0000"), ("\\u001b[2J", "U+001B"), ("\\u007f", "U+007F"), ("\\u0085", "U+0085")] {
+        let cases = [
+            (one_link("", &GOOD_LINK.replace("\"l1\"", &format!("\"l{escape}\""))), 3, "field 'name': the link name"),
+            (one_link("", &format!("joint = \"j{escape}\"\n{GOOD_LINK}")), 3, "field 'joint': the joint name"),
+            (format!("name = \"m{escape}\"\n[[link]]\n{GOOD_LINK}"), 1, "the model name"),
+            (one_link(&format!("base = \"b{escape}\"\n"), GOOD_LINK), 2, "the base link name"),
+        ];
+        for (text, line, field) in cases {
+            let (got, message) = parse_error(&text);
+            assert_eq!(got, Some(line), "{message}");
+            assert!(message.contains(field) && message.contains(code), "{message}");
+            assert!(!message.chars().any(char::is_control), "terminal-safe: {message:?}");
+        }
+    }
+}
+
+#[test]
+fn raw_control_bytes_are_reported_at_their_line_and_column() {
+    for c in ['\0', '\u{1b}', '\u{7f}'] {
+        let text = one_link("", &GOOD_LINK.replace("\"l1\"", &format!("\"l{c}1\"")));
+        let (line, message) = parse_error(&text);
+        // `name = "l` is 9 characters: the byte is column 10 of line 3
+        assert_eq!(line, Some(3), "{message}");
+        assert!(message.starts_with("column 10: ") && message.contains(&format!("U+{:04X}", c as u32)), "{message}");
+    }
+}
+
+#[test]
+fn negative_velocity_and_effort_limits_are_refused() {
+    for (limits, field) in [("velocity = -1", "limits.velocity"), ("effort = -0.5", "limits.effort")] {
+        let text = one_link("", &format!("{GOOD_LINK}limits = {{ lower = -1, upper = 1, {limits} }}\n"));
+        let (line, message) = parse_error(&text);
+        assert_eq!(line, Some(8), "{message}");
+        assert!(message.contains(&format!("link 'l1', field '{field}'")) && message.contains("negative"), "{message}");
+    }
+}
+
+#[test]
+fn dates_and_overflowing_numbers_are_named_as_such() {
+    let text = one_link("", &GOOD_LINK.replace("mass = 1.0", "mass = 1979-05-27"));
+    let (line, message) = parse_error(&text);
+    assert_eq!(line, Some(5));
+    assert!(message.starts_with("field 'mass': 1979-05-27 is a date, and a date is not a number"), "{message}");
+    let text = one_link("", &GOOD_LINK.replace("xx = 0.1", "xx = 07:32:00"));
+    let (_, message) = parse_error(&text);
+    assert!(message.starts_with("field 'xx': 07:32:00 is a date"), "{message}");
+    // the toml crate refuses 1e400 itself, and reads -2.5e309 as -inf
+    for (written, start) in
+        [("mass = 1e400", "field 'mass': 1e400"), ("mass = -2.5e309", "link 'l1', field 'mass': -2.5e309")]
+    {
+        let text = one_link("", &GOOD_LINK.replace("mass = 1.0", written));
+        let (line, message) = parse_error(&text);
+        assert_eq!(line, Some(5));
+        assert!(message.starts_with(&format!("{start} is out of range of f64")), "{message}");
+    }
+}
+
+#[test]
+fn long_lines_and_many_links_are_bounded() {
+    // a 200 000-character line is quoted in part
+    let text = format!("name = \"m\"\nfoo = \"{}\"\n", "x".repeat(200_000));
+    let (line, message) = parse_error(&text);
+    assert_eq!(line, Some(2));
+    assert!(message.len() < 600 && message.contains("more characters"), "{} bytes", message.len());
+    let n = model::MAX_LINKS as usize + 1;
+    let text = format!("name = \"m\"\n{}", format!("[[link]]\n{GOOD_LINK}").repeat(n));
+    match toml_format::parse_str(&text, "bad.toml") {
+        Err(Error::TooLarge { size, limit, unit, .. }) => assert_eq!((size, limit, unit), (n as u64, model::MAX_LINKS, "links")),
+        other => panic!("{:?}", other.map(|s| s.joints.len())),
+    }
+    let text = " ".repeat(model::MAX_MODEL_BYTES as usize + 1);
+    assert!(matches!(toml_format::parse_str(&text, "bad.toml"), Err(Error::TooLarge { unit: "bytes", .. })));
+}

@@ -166,7 +166,7 @@ impl Ctx<'_> {
     /// be a symbol; `why` says why not.
     fn num(&self, n: &SNum, at: At<'_>, why: NoSymbol) -> Result<f64> {
         match n.get_ref() {
-            Num::Value(v) => Ok(*v),
+            Num::Value(v) => self.in_range(*v, n.span(), at),
             Num::Symbol(s) => Err(self.string_error(n, s, at).unwrap_or_else(|| {
                 let message = match why {
                     NoSymbol::Angle => format!(
@@ -184,6 +184,19 @@ impl Ctx<'_> {
         }
     }
 
+    /// `v` as read at `span`, unless it is an infinity the file did not spell `inf`: the toml
+    /// crate reads a literal beyond the range of `f64` (`-2.5e309`) as an infinity.
+    fn in_range(&self, v: f64, span: Range<usize>, at: At<'_>) -> Result<f64> {
+        let literal = self.text.get(span.clone()).unwrap_or("").trim();
+        if v.is_infinite() && !literal.to_ascii_lowercase().contains("inf") {
+            return Err(self.err(
+                Some(span),
+                format!("{at}: {} is out of range of f64 (magnitudes up to about 1.8e308)", truncated(literal, QUOTE)),
+            ));
+        }
+        Ok(v)
+    }
+
     /// The message for a quoted number (`mass = "4.8"`), if the string is one.
     fn string_error(&self, n: &SNum, s: &str, at: At<'_>) -> Option<Error> {
         s.trim().parse::<f64>().is_ok().then(|| {
@@ -194,7 +207,7 @@ impl Ctx<'_> {
     /// A number or a symbol (registered in `symbols` on first use).
     fn param(&self, n: &SNum, at: At<'_>, symbols: &mut Symbols) -> Result<Param> {
         match n.get_ref() {
-            Num::Value(v) => Ok(Param::Value(*v)),
+            Num::Value(v) => self.in_range(*v, n.span(), at).map(Param::Value),
             Num::Symbol(s) => {
                 if let Some(e) = self.string_error(n, s, at) {
                     return Err(e);
@@ -482,6 +495,7 @@ impl Ctx<'_> {
                     ))
                 }
             };
+            let v = self.in_range(v, value.span(), At { link: None, field: &format!("[symbols] {name}") })?;
             if !v.is_finite() {
                 return Err(self.err(span, format!("[symbols]: the default of '{name}', {v}, is not a finite number")));
             }

@@ -43,7 +43,9 @@ const MODEL_HELP: &str = "Model: a .urdf or .toml file, or the name of a bundled
     after_help = bundled_help()
 )]
 struct Cli {
-    /// URDF only: the tip link of the serial chain when the tree branches
+    /// URDF only: the tip link of the serial chain when the tree branches. Joints off the
+    /// chain (other branches, gripper fingers) are held at 0 and their links lumped into the
+    /// chain; TOML models are serial already (only their last link is accepted)
     #[arg(long, global = true, value_name = "LINK")]
     tip: Option<String>,
     #[command(subcommand)]

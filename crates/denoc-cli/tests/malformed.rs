@@ -254,3 +254,68 @@ fn the_good_templates_are_accepted() {
     std::fs::write(&path, branching_urdf()).unwrap();
     denoc(["dynamics", arg(&path), "--q", "0.1,0.2", "--tip", "lb"]).expect_code(0);
 }
+
+/// Run `denoc ARGS` in folder `dir`.
+fn denoc_in(dir: &std::path::Path, args: &[&str]) -> (i32, String) {
+    let out = assert_cmd::Command::cargo_bin("denoc").unwrap().current_dir(dir).args(args).output().unwrap();
+    (out.status.code().expect("an exit code"), String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+#[test]
+fn a_file_named_like_a_bundled_model_does_not_shadow_it() {
+    let dir = tempfile::tempdir().unwrap();
+    // no file: the bare name is the bundled model
+    assert_eq!(denoc_in(dir.path(), &["info", "puma560"]).0, 0);
+    // a file of that name: both could be meant, refused naming both
+    std::fs::write(dir.path().join("puma560"), "not a model").unwrap();
+    let (code, stderr) = denoc_in(dir.path(), &["check", "puma560"]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("bundled model 'puma560'") && stderr.contains("'./puma560'"), "{stderr}");
+    // the path form means the file
+    let (code, stderr) = denoc_in(dir.path(), &["check", "./puma560"]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("unknown model format (no extension)"), "{stderr}");
+    // with an extension the file is read, and the bundled model is not involved
+    std::fs::write(dir.path().join("puma560.toml"), "name = 1979-05-27\n").unwrap();
+    let (code, stderr) = denoc_in(dir.path(), &["check", "puma560.toml"]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("puma560.toml:1") && stderr.contains("is a date"), "{stderr}");
+}
+
+#[test]
+fn a_directory_or_a_device_is_not_called_missing() {
+    let dir = tempfile::tempdir().unwrap();
+    let folder = dir.path().join("arm.urdf");
+    std::fs::create_dir(&folder).unwrap();
+    for (path, kind) in [(arg(&folder), "a directory"), ("/dev/null", "a character device")] {
+        let run = denoc(["check", path]).expect_code(2);
+        assert!(run.stderr.contains(&format!("{path}: {kind}, not a model file")), "{}", run.stderr);
+    }
+}
+
+#[test]
+fn a_tip_for_a_toml_model_is_refused_unless_it_is_the_last_link() {
+    let run = denoc(["dynamics", "puma560", "--q", "0,0,0,0,0,0", "--tip", "link3"]).expect_code(2);
+    assert!(run.stderr.contains("tip link 'link3'") && run.stderr.contains("'link6'"), "{}", run.stderr);
+    denoc(["dynamics", "puma560", "--q", "0,0,0,0,0,0", "--tip", "link6"]).expect_code(0);
+}
+
+#[test]
+fn hostile_urdf_structure_is_refused_with_exit_2_and_a_short_message() {
+    let dir = tempfile::tempdir().unwrap();
+    let deep = format!("<robot name=\"x\"><link name=\"a\"/>{}{}</robot>", "<a>".repeat(32_000), "</a>".repeat(32_000));
+    let roots: String = (0..9_000).map(|k| format!("<link name=\"r{k}\"/>")).collect();
+    let cases = [
+        ("deep.urdf", deep, "32001 levels is more than the limit of 256 levels"),
+        ("roots.urdf", format!("<robot name=\"x\">{roots}</robot>"), "and 8990 more"),
+        ("root.urdf", good_urdf().replace("<robot ", "<sdf ").replace("</robot>", "</sdf>"), "root element is <sdf>"),
+        ("esc.urdf", good_urdf().replace("name=\"l1\"", "name=\"l&#27;[2J\""), "U+001B (ESC)"),
+    ];
+    for (name, text, says) in cases {
+        let path = dir.path().join(name);
+        std::fs::write(&path, text).unwrap();
+        let run = denoc(["check", arg(&path)]).expect_code(2);
+        assert!(run.stderr.contains(says), "{name}: {}", run.stderr);
+        assert!(run.stderr.len() < 600 && !run.stderr.contains('\u{1b}'), "{name}: {} bytes", run.stderr.len());
+    }
+}

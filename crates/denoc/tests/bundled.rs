@@ -271,3 +271,93 @@ fn bundled_urdf_arms_match_the_pinocchio_fixtures() {
         }
     }
 }
+
+// ---------- which model a name means ----------
+
+/// A fresh folder under the system's temporary folder.
+fn scratch(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("denoc-bundled-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn a_path_that_is_not_a_regular_file_says_what_it_is() {
+    let dir = scratch("kinds");
+    let folder = dir.join("arm.urdf");
+    std::fs::create_dir(&folder).unwrap();
+    let cases =
+        [(folder.to_str().unwrap().to_string(), "a directory"), ("/dev/null".to_string(), "a character device")];
+    for (path, kind) in cases {
+        match model::load_spec(&path, &Default::default()) {
+            Err(denoc::Error::Io { path: p, source }) => {
+                assert_eq!(p.to_str(), Some(path.as_str()));
+                assert_eq!(source.kind(), std::io::ErrorKind::InvalidInput);
+                assert_eq!(source.to_string(), format!("{kind}, not a model file"));
+            }
+            other => panic!("{path}: {other:?}"),
+        }
+    }
+    let missing = dir.join("absent.toml");
+    match model::load_spec(missing.to_str().unwrap(), &Default::default()) {
+        Err(denoc::Error::Io { source, .. }) => assert_eq!(source.kind(), std::io::ErrorKind::NotFound),
+        other => panic!("{other:?}"),
+    }
+    let big = dir.join("big.toml");
+    std::fs::File::create(&big).unwrap().set_len(model::MAX_MODEL_BYTES + 1).unwrap();
+    match model::load_spec(big.to_str().unwrap(), &Default::default()) {
+        Err(denoc::Error::TooLarge { size, limit, unit, .. }) => {
+            assert_eq!((size, limit, unit), (model::MAX_MODEL_BYTES + 1, model::MAX_MODEL_BYTES, "bytes"))
+        }
+        other => panic!("{other:?}"),
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_bare_name_is_a_bundled_model_and_anything_else_a_path() {
+    assert!(matches!(model::load_spec("puma-560", &Default::default()), Err(denoc::Error::UnknownModel { .. })));
+    // a name with a model extension is a path, even when it matches a bundled name
+    let err = model::load_spec("puma560.toml", &Default::default()).unwrap_err();
+    assert!(
+        matches!(err, denoc::Error::Io { ref source, .. } if source.kind() == std::io::ErrorKind::NotFound),
+        "{err:?}"
+    );
+    // a path without an extension is refused by format
+    let dir = scratch("noext");
+    let file = dir.join("puma560");
+    std::fs::write(&file, models_text("puma560")).unwrap();
+    let err = model::load_spec(file.to_str().unwrap(), &Default::default()).unwrap_err();
+    assert!(matches!(err, denoc::Error::Parse { ref message, .. } if message.contains("no extension")), "{err:?}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The text of a bundled TOML model.
+fn models_text(name: &str) -> &'static str {
+    model::samples::toml_text(name).unwrap()
+}
+
+#[test]
+fn a_tip_for_a_serial_model_is_a_conflict_unless_it_is_the_last_link() {
+    let tip = |t: &str| model::LoadOptions { tip: Some(t.to_string()) };
+    for name in ["puma560", "planar-2r", "saha2006-fig3-symbolic"] {
+        let last = model::bundled(name).unwrap().links().last().unwrap().name.clone();
+        match model::load_spec(name, &tip("link1")) {
+            Err(denoc::Error::Conflict { what, reason }) => {
+                assert!(what.contains("'link1'") && what.contains(&format!("bundled:{name}")), "{what}");
+                assert!(reason.contains(&format!("'{last}'")), "{reason}");
+            }
+            other => panic!("{name}: {other:?}"),
+        }
+        assert_eq!(model::load_spec(name, &tip(&last)).unwrap(), model::load_spec(name, &Default::default()).unwrap());
+        let symbolic = model::SymbolicModel::load(name, &tip("link1"));
+        assert!(matches!(symbolic, Err(denoc::Error::Conflict { .. })), "{name}: symbolic load");
+    }
+    // a bundled URDF takes the tip: UR5 up to its third moving link
+    let ur5 = model::load_spec("ur5", &Default::default()).unwrap();
+    let third = ur5.links[2].name.clone();
+    let short = model::load_spec("ur5", &tip(&third)).unwrap();
+    assert_eq!(short.joints.len(), 3);
+    assert_eq!(short.links[1], ur5.links[1]);
+}

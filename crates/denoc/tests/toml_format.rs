@@ -468,7 +468,9 @@ fn negative_mass_non_psd_inertia_and_zero_axis_are_validation_errors() {
 #[test]
 fn control_characters_in_names_are_refused_by_field() {
     // escapes TOML allows in strings: C0, DEL, C1, in each kind of name
-    for (escape, code) in [("\\u0000", "U+0000"), ("\\u001b[2J", "U+001B"), ("\\u007f", "U+007F"), ("\\u0085", "U+0085")] {
+    for (escape, code) in
+        [("\\u0000", "U+0000"), ("\\u001b[2J", "U+001B"), ("\\u007f", "U+007F"), ("\\u0085", "U+0085")]
+    {
         let cases = [
             (one_link("", &GOOD_LINK.replace("\"l1\"", &format!("\"l{escape}\""))), 3, "field 'name': the link name"),
             (one_link("", &format!("joint = \"j{escape}\"\n{GOOD_LINK}")), 3, "field 'joint': the joint name"),
@@ -535,7 +537,9 @@ fn long_lines_and_many_links_are_bounded() {
     let n = model::MAX_LINKS as usize + 1;
     let text = format!("name = \"m\"\n{}", format!("[[link]]\n{GOOD_LINK}").repeat(n));
     match toml_format::parse_str(&text, "bad.toml") {
-        Err(Error::TooLarge { size, limit, unit, .. }) => assert_eq!((size, limit, unit), (n as u64, model::MAX_LINKS, "links")),
+        Err(Error::TooLarge { size, limit, unit, .. }) => {
+            assert_eq!((size, limit, unit), (n as u64, model::MAX_LINKS, "links"))
+        }
         other => panic!("{:?}", other.map(|s| s.joints.len())),
     }
     let text = " ".repeat(model::MAX_MODEL_BYTES as usize + 1);

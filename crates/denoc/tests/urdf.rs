@@ -804,3 +804,16 @@ fn messages_stay_short_for_huge_inputs() {
     let (_, message) = parse_message(&text, None);
     assert!(message.len() < 500, "{} bytes: {}", message.len(), &message[..200]);
 }
+
+#[test]
+fn angles_within_1e_12_of_90_degrees_are_exact_as_docs_model_format_says() {
+    let yaw = |rpy: &str| {
+        let text = one_joint("l1", &format!(r#"<origin xyz="0 0 0" rpy="0 0 {rpy}"/>"#));
+        parse(&text, None).unwrap().joints[0].placement.rotation.m[0][0]
+    };
+    assert_eq!(yaw("1.5707963267948966"), 0.0);
+    assert_eq!(yaw("1.570796326795"), 0.0);
+    assert_eq!(yaw("1.570796326794"), 0.0);
+    assert_ne!(yaw("1.57079632679"), 0.0);
+    assert_ne!(yaw("1.5708"), 0.0);
+}

@@ -35,16 +35,32 @@
 //!   link; a moving link whose total mass is 0 is reported by [`Robot::new`].
 //! * **Gravity**: URDF has none; denoc uses 9.81 m/s² along −z of the root link.
 //!
-//! Rotations come from [`Mat3::from_rpy`], exact at multiples of 90°. Numbers that are not
-//! finite (`nan`, `inf`, overflowing literals) and negative masses are refused by name.
+//! * **Limits**: `effort` and `velocity` may be left out (unknown, 0 in [`Limits`]); negative
+//!   ones are refused.
+//!
+//! Rotations come from [`Mat3::from_rpy`], exact within 1e-12 rad of multiples of 90° (see
+//! `docs/model-format.md`, "Angles near multiples of 90°"). Numbers that are not finite
+//! (`nan`, `inf`) and negative masses are refused by name; a literal beyond the range of
+//! `f64` (`1e400`) is refused as out of range.
+//!
+//! **Before parsing**, one non-recursive pass bounds the input: at most
+//! [`crate::model::MAX_MODEL_BYTES`] bytes, [`MAX_DEPTH`] levels of nesting,
+//! [`MAX_ELEMENTS`] elements and [`crate::model::MAX_LINKS`] links and joints (urdf-rs
+//! recurses per level and would overflow the stack on deep input). The root element must be
+//! `<robot>`; control characters are refused in the text (where XML forbids them, at their
+//! line and column) and in every name (C0, DEL and C1, by element and attribute), so a name
+//! that no URDF reader accepts or that would drive a terminal never enters a model.
 //!
 //! # Export ([`to_string`])
 //!
 //! The compiled robot: its link frames are the joint frames of [`Robot`] (every axis along
 //! local z), so the URDF has `axis xyz="0 0 1"` everywhere and each `<inertial>` gives the
 //! mass centre with `rpy="0 0 0"` and the inertia about the mass centre in link axes. Numbers
-//! are written in shortest round-trip form, so export then import gives the same numbers to
-//! the bit, except joint rotations, which pass through roll-pitch-yaw angles.
+//! are written by [`crate::text::round_trip`], so export then import gives the same numbers to
+//! the bit, except joint rotations, which pass through roll-pitch-yaw angles. Of the limits
+//! only what is known is written: `lower` and `upper`, and `effort` and `velocity` only when
+//! they are not 0 (unknown); a reader that requires them refuses the file rather than taking
+//! 0 for a real limit. Names are escaped by [`crate::text::xml_escape`].
 
 use super::samples::STANDARD_GRAVITY;
 use super::{Inertial, JointSpec, Limits, LinkSpec, Robot, RobotSpec};

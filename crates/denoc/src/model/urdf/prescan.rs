@@ -71,7 +71,7 @@ impl Outline {
 ///
 /// # Errors
 /// [`Error::TooLarge`] for the size, depth and counts; [`Error::Parse`] with the line for
-/// the rest. Malformed XML is left to the caller (urdf-rs, then the diagnosis).
+/// the rest, malformed XML included.
 pub(super) fn prescan(text: &str, lines: &LineIndex, source: &str) -> Result<Outline> {
     let too_large = |what: String, size: u64, limit: u64, unit: &'static str| Error::TooLarge {
         what: format!("{source}: {what}"),
@@ -100,8 +100,16 @@ pub(super) fn prescan(text: &str, lines: &LineIndex, source: &str) -> Result<Out
     let (mut depth_max, mut deepest_at, mut elements, mut links, mut joints) = (0u64, 0usize, 0u64, 0u64, 0u64);
     loop {
         let at = usize::try_from(reader.buffer_position()).unwrap_or(text.len());
-        // Malformed XML: stop here; urdf-rs and the diagnosis say what is wrong and where.
-        let Ok(event) = reader.read_event() else { break };
+        // Malformed XML is refused here: past an error the recursive readers might still
+        // descend into what this pass has not bounded.
+        let event = match reader.read_event() {
+            Ok(event) => event,
+            Err(e) => {
+                let at = usize::try_from(reader.error_position()).unwrap_or(text.len());
+                let message = truncated(&format!("the XML is not well-formed: {e}"), 300);
+                return Err(Error::Parse { file: source.to_string(), line: Some(lines.line(at)), message });
+            }
+        };
         let (tag, empty) = match &event {
             Event::Start(tag) => (tag, false),
             Event::Empty(tag) => (tag, true),

@@ -319,3 +319,12 @@ fn hostile_urdf_structure_is_refused_with_exit_2_and_a_short_message() {
         assert!(run.stderr.len() < 600 && !run.stderr.contains('\u{1b}'), "{name}: {} bytes", run.stderr.len());
     }
 }
+
+#[test]
+fn a_branching_urdf_without_a_tip_names_the_tips_and_the_flag() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("fork.urdf");
+    std::fs::write(&path, branching_urdf()).unwrap();
+    let run = denoc(["dynamics", arg(&path), "--q", "0.1,0.2"]).expect_code(2);
+    assert!(run.stderr.contains("tree branches") && run.stderr.contains("--tip LINK"), "{}", run.stderr);
+}

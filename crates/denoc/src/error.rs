@@ -171,6 +171,17 @@ pub enum Error {
         /// What went wrong and what would fix it.
         message: String,
     },
+    /// A URDF tree branches into several moving chains and no tip link was given to choose
+    /// one (see [`crate::model::LoadOptions::tip`]).
+    #[error("{file}: the tree branches at link '{link}' into several moving chains; the tips are {}: choose one of them as the tip link of the chain", crate::model::urdf::name_list(tips))]
+    BranchingTree {
+        /// The file (or bundled model name).
+        file: String,
+        /// The link where the moving chain first branches.
+        link: String,
+        /// Every tip: a link moved by a joint with no moving joint below it.
+        tips: Vec<String>,
+    },
 }
 
 /// Shorthand for results carrying [`Error`].

@@ -197,11 +197,14 @@ fn branching() -> String {
 
 #[test]
 fn branching_tree_needs_a_tip_and_lists_every_tip() {
-    let (_, message) = parse_message(&branching(), None);
-    assert!(message.contains("branches at link 'l1'"), "{message}");
-    assert!(message.contains("'a3'") && message.contains("'b2'"), "{message}");
-    assert!(!message.contains("'flange'"), "a fixed flange is not a tip: {message}");
-    assert!(message.contains("--tip"), "{message}");
+    match parse(&branching(), None) {
+        Err(Error::BranchingTree { file, link, mut tips }) => {
+            assert_eq!((file.as_str(), link.as_str()), ("test.urdf", "l1"));
+            tips.sort();
+            assert_eq!(tips, ["a3", "b2"], "a fixed flange is not a tip");
+        }
+        other => panic!("{other:?}"),
+    }
 }
 
 #[test]
@@ -401,8 +404,8 @@ fn mimic_joint_off_the_chain_is_locked() {
             r#"<mimic joint="finger1"/><limit lower="0" upper="0.04" velocity="1"/>"#,
         ),
     ]);
-    let (_, message) = parse_message(&text, None);
-    assert!(message.contains("'f1'") && message.contains("'f2'"), "{message}");
+    let e = parse(&text, None).unwrap_err();
+    assert!(matches!(e, Error::BranchingTree { ref tips, .. } if tips == &["f1", "f2"]), "{e:?}");
     let spec = parse(&text, Some("hand")).unwrap();
     assert_eq!(spec.joints.len(), 1);
     assert!((spec.links[0].inertial.mass - 1.2).abs() < HAND_TOL);

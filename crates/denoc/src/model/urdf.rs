@@ -125,7 +125,7 @@ pub fn parse_str(text: &str, source: &str, tip: Option<&str>) -> Result<RobotSpe
     })?;
     check_numbers(&urdf, &outline, source)?;
     let tree = Tree::new(&urdf, &outline, source)?;
-    let path = tree.chain(tip).map_err(|m| err(None, m))?;
+    let path = tree.chain(tip, source)?;
     for &j in &path {
         refuse_unsupported(&urdf.joints[j]).map_err(|m| err(outline.line("joint", &urdf.joints[j].name), m))?;
     }
@@ -328,12 +328,22 @@ impl<'u> Tree<'u> {
 
     /// The joints from the root to the tip, in order: to the named link, or along the moving
     /// joints while the moving chain does not branch.
-    fn chain(&self, tip: Option<&str>) -> std::result::Result<Vec<usize>, String> {
+    ///
+    /// # Errors
+    /// [`Error::Parse`] for a tip that is no link, [`Error::BranchingTree`] without a tip
+    /// where the moving chain branches.
+    fn chain(&self, tip: Option<&str>, source: &str) -> Result<Vec<usize>> {
         let links = &self.urdf.links;
         let mut path = Vec::new();
         if let Some(tip) = tip {
-            let mut l = links.iter().position(|l| l.name == tip).ok_or_else(|| {
-                format!("tip link '{tip}' does not exist; the links are: {}", names(links.iter().map(|l| &l.name)))
+            let mut l = links.iter().position(|l| l.name == tip).ok_or_else(|| Error::Parse {
+                file: source.to_string(),
+                line: None,
+                message: format!(
+                    "tip link {} does not exist; the links are: {}",
+                    quote(tip),
+                    names(links.iter().map(|l| &l.name))
+                ),
             })?;
             while let Some(j) = self.parent_joint[l] {
                 path.push(j);
@@ -359,12 +369,11 @@ impl<'u> Tree<'u> {
                     let tips = self.order.iter().filter(|&&t| {
                         self.parent_joint[t].is_some_and(|j| is_moving(&self.urdf.joints[j])) && !self.moving_below[t]
                     });
-                    return Err(format!(
-                        "the tree branches at link '{}' into several moving chains; the tips are: {}. \
-                         Choose one with --tip NAME",
-                        links[l].name,
-                        names(tips.map(|&t| &links[t].name))
-                    ));
+                    return Err(Error::BranchingTree {
+                        file: source.to_string(),
+                        link: links[l].name.clone(),
+                        tips: tips.map(|&t| links[t].name.clone()).collect(),
+                    });
                 }
             }
         }
@@ -609,6 +618,18 @@ fn names<'a>(mut it: impl Iterator<Item = &'a String>) -> String {
         let _ = write!(out, " and {rest} more");
     }
     out
+}
+
+/// `names` quoted and comma separated, at most ten of them, the rest counted ("and N
+/// more"): how [`Error::BranchingTree`] lists its tips.
+///
+/// ```
+/// let tips: Vec<String> = (1..=12).map(|k| format!("finger{k}")).collect();
+/// let list = denoc::model::urdf::name_list(&tips);
+/// assert!(list.starts_with("'finger1', 'finger2'") && list.ends_with("'finger10' and 2 more"));
+/// ```
+pub fn name_list(names_: &[String]) -> String {
+    names(names_.iter())
 }
 
 /// A name from the file in quotes, cut to [`QUOTE`] characters.

@@ -10,7 +10,8 @@
 //! * **Tip**: without `tip`, the chain follows the moving joints from the root until no
 //!   moving joint remains below; if at some link two or more children each lead to a moving
 //!   joint, the chain branches and the import fails, listing every tip (a link moved by a
-//!   joint with no moving joint below it) so that the user can pass `--tip NAME`. With `tip`
+//!   joint with no moving joint below it, [`Error::BranchingTree`]) so that the caller can
+//!   choose one ([`crate::model::LoadOptions::tip`]). With `tip`
 //!   the chain is the unique path from the root to that link (any link may be named).
 //! * **Fixed joints** on the chain are merged: the link after a fixed joint is welded to the
 //!   link before it, with exact mass-property transfer (joint origin xyz *and* rpy, the
@@ -63,10 +64,12 @@
 //! 0 for a real limit. Names are escaped by [`crate::text::xml_escape`].
 
 use super::samples::STANDARD_GRAVITY;
-use super::{Inertial, JointSpec, Limits, LinkSpec, Robot, RobotSpec};
+#[cfg(doc)]
+use super::Robot;
+use super::{Inertial, JointSpec, Limits, LinkSpec, RobotSpec};
 use crate::model::lines::LineIndex;
 use crate::spatial::{JointKind, Mat3, Sym3, TwistPropagation, Vec3};
-use crate::text::{round_trip, truncated, xml_escape};
+use crate::text::truncated;
 use crate::{Error, Result};
 use prescan::{Outline, QUOTE};
 use std::collections::{HashMap, VecDeque};
@@ -75,8 +78,10 @@ use urdf_rs::JointType;
 
 mod diagnose;
 mod prescan;
+mod write;
 
 pub use prescan::{MAX_DEPTH, MAX_ELEMENTS};
+pub use write::to_string;
 
 /// Longest message text quoted from a reader (characters).
 const MESSAGE: usize = 300;
@@ -92,9 +97,11 @@ const NAMES: usize = 10;
 ///
 /// # Errors
 /// [`Error::Parse`] naming the file, and where possible the link or joint and its line:
-/// malformed XML or numbers, missing or duplicated links, several roots, cycles, a branching
-/// tree without `tip`, an unknown `tip`, unsupported joint types or `<mimic>` on the chain,
-/// non-finite numbers, negative masses.
+/// malformed XML or numbers, a root element other than `<robot>`, control characters,
+/// missing or duplicated links, several roots, cycles, an unknown `tip`, unsupported joint
+/// types or `<mimic>` on the chain, non-finite or out-of-range numbers, negative masses and
+/// negative effort or velocity limits; [`Error::BranchingTree`] for a branching tree without
+/// `tip`; [`Error::TooLarge`] for the size, nesting, element, link and joint bounds.
 ///
 /// ```
 /// let urdf = r#"<robot name="pendulum">
@@ -130,84 +137,6 @@ pub fn parse_str(text: &str, source: &str, tip: Option<&str>) -> Result<RobotSpe
         refuse_unsupported(&urdf.joints[j]).map_err(|m| err(outline.line("joint", &urdf.joints[j].name), m))?;
     }
     Ok(tree.build(&path, source))
-}
-
-/// Write a robot as URDF: a base link, one link per moving link with its `<inertial>`, and
-/// one joint per joint (`revolute`, `continuous` when a revolute joint has no limits, or
-/// `prismatic`) with its origin, `axis xyz="0 0 1"` and its limits when known.
-///
-/// ```
-/// use denoc::model::{self, urdf};
-/// let robot = model::bundled("planar-3r").unwrap();
-/// let text = urdf::to_string(&robot);
-/// let back = denoc::Robot::new(urdf::parse_str(&text, "planar-3r.urdf", None).unwrap()).unwrap();
-/// assert_eq!(back.dof(), 3);
-/// assert_eq!(back.links()[2].inertial, robot.links()[2].inertial);
-/// ```
-pub fn to_string(robot: &Robot) -> String {
-    let base = if robot.links().iter().any(|l| l.name == robot.base()) {
-        format!("{}_fixed", robot.base())
-    } else {
-        robot.base().to_string()
-    };
-    let mut out = String::new();
-    // `write!` to a String cannot fail.
-    let _ = writeln!(out, "<?xml version=\"1.0\"?>");
-    let _ = writeln!(out, "<!-- written by denoc: link frames are the joint frames, every joint axis is z -->");
-    let _ = writeln!(out, "<robot name=\"{}\">", xml_escape(robot.name()));
-    let _ = writeln!(out, "  <link name=\"{}\"/>", xml_escape(&base));
-    let mut parent = base;
-    for (joint, link) in robot.joints().iter().zip(robot.links()) {
-        let kind = match (joint.kind, joint.limits) {
-            (JointKind::Revolute, Some(_)) => "revolute",
-            (JointKind::Revolute, None) => "continuous",
-            (JointKind::Prismatic, _) => "prismatic",
-        };
-        let p = &joint.placement;
-        let _ = writeln!(out, "  <joint name=\"{}\" type=\"{kind}\">", xml_escape(&joint.name));
-        let _ = writeln!(out, "    <parent link=\"{}\"/>", xml_escape(&parent));
-        let _ = writeln!(out, "    <child link=\"{}\"/>", xml_escape(&link.name));
-        let _ = writeln!(
-            out,
-            "    <origin xyz=\"{}\" rpy=\"{}\"/>",
-            triple(&p.translation.to_array()),
-            triple(&p.rotation.to_rpy())
-        );
-        let _ = writeln!(out, "    <axis xyz=\"0 0 1\"/>");
-        if let Some(l) = joint.limits {
-            // only what is known: an effort or velocity limit of 0 means "unknown" in
-            // `Limits`, and written as 0 a reader would take it for a real limit
-            let mut limit = format!("lower=\"{}\" upper=\"{}\"", round_trip(l.lower), round_trip(l.upper));
-            for (key, v) in [("effort", l.effort), ("velocity", l.velocity)] {
-                if v != 0.0 {
-                    let _ = write!(limit, " {key}=\"{}\"", round_trip(v));
-                }
-            }
-            let _ = writeln!(out, "    <limit {limit}/>");
-        }
-        let _ = writeln!(out, "  </joint>");
-        let i = &link.inertial;
-        let _ = writeln!(out, "  <link name=\"{}\">", xml_escape(&link.name));
-        let _ = writeln!(out, "    <inertial>");
-        let _ = writeln!(out, "      <origin xyz=\"{}\" rpy=\"0 0 0\"/>", triple(&i.com.to_array()));
-        let _ = writeln!(out, "      <mass value=\"{}\"/>", round_trip(i.mass));
-        let t = &i.inertia;
-        let [xx, xy, xz, yy, yz, zz] = [t.xx, t.xy, t.xz, t.yy, t.yz, t.zz].map(round_trip);
-        let _ = writeln!(
-            out,
-            "      <inertia ixx=\"{xx}\" ixy=\"{xy}\" ixz=\"{xz}\" iyy=\"{yy}\" iyz=\"{yz}\" izz=\"{zz}\"/>"
-        );
-        let _ = writeln!(out, "    </inertial>");
-        let _ = writeln!(out, "  </link>");
-        parent = link.name.clone();
-    }
-    let _ = writeln!(out, "</robot>");
-    out
-}
-
-/// Three numbers in shortest round-trip form, space separated.
-fn triple(v: &[f64; 3]) -> String {
-    format!("{} {} {}", round_trip(v[0]), round_trip(v[1]), round_trip(v[2]))
 }
 
 /// The link/joint structure of a URDF, checked to be a tree with one root.

@@ -151,8 +151,12 @@ fn kind_of(meta: &std::fs::Metadata) -> &'static str {
     "not a regular file"
 }
 
-/// Read a model as written: a `.urdf` or `.toml` file, or the name of a bundled model (see
-/// the [module documentation](self) for which one a name means). The symbols of a TOML model
+/// Read a model as written: a `.urdf` or `.toml` file, or the name of a bundled model. A
+/// name without a path separator and without a `.urdf`, `.xml` or `.toml` extension is a
+/// bundled model, refused ([`Error::Conflict`]) when the working folder also has an entry of
+/// that name (write `./NAME` for the file); anything else is a path, which must be a regular
+/// file of at most [`MAX_MODEL_BYTES`] bytes (`docs/model-format.md`, "Which model a name
+/// means"). The symbols of a TOML model
 /// take their `[symbols]` defaults.
 ///
 /// # Errors

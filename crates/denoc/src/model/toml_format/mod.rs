@@ -41,6 +41,8 @@ pub use write::to_string;
 #[cfg(doc)]
 use super::Robot;
 use super::RobotSpec;
+#[cfg(doc)]
+use crate::Error;
 use crate::Result;
 
 /// Parse a denoc TOML model. `source` names the text in messages and becomes

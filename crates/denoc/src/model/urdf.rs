@@ -10,7 +10,8 @@
 //! * **Tip**: without `tip`, the chain follows the moving joints from the root until no
 //!   moving joint remains below; if at some link two or more children each lead to a moving
 //!   joint, the chain branches and the import fails, listing every tip (a link moved by a
-//!   joint with no moving joint below it) so that the user can pass `--tip NAME`. With `tip`
+//!   joint with no moving joint below it, [`Error::BranchingTree`]) so that the caller can
+//!   choose one ([`crate::model::LoadOptions::tip`]). With `tip`
 //!   the chain is the unique path from the root to that link (any link may be named).
 //! * **Fixed joints** on the chain are merged: the link after a fixed joint is welded to the
 //!   link before it, with exact mass-property transfer (joint origin xyz *and* rpy, the
@@ -35,26 +36,57 @@
 //!   link; a moving link whose total mass is 0 is reported by [`Robot::new`].
 //! * **Gravity**: URDF has none; denoc uses 9.81 m/s² along −z of the root link.
 //!
-//! Rotations come from [`Mat3::from_rpy`], exact at multiples of 90°. Numbers that are not
-//! finite (`nan`, `inf`, overflowing literals) and negative masses are refused by name.
+//! * **Limits**: `effort` and `velocity` may be left out (unknown, 0 in [`Limits`]); negative
+//!   ones are refused.
+//!
+//! Rotations come from [`Mat3::from_rpy`], exact within 1e-12 rad of multiples of 90° (see
+//! `docs/model-format.md`, "Angles near multiples of 90°"). Numbers that are not finite
+//! (`nan`, `inf`) and negative masses are refused by name; a literal beyond the range of
+//! `f64` (`1e400`) is refused as out of range.
+//!
+//! **Before parsing**, one non-recursive pass bounds the input: at most
+//! [`crate::model::MAX_MODEL_BYTES`] bytes, [`MAX_DEPTH`] levels of nesting,
+//! [`MAX_ELEMENTS`] elements and [`crate::model::MAX_LINKS`] links and joints (urdf-rs
+//! recurses per level and would overflow the stack on deep input). The root element must be
+//! `<robot>`; control characters are refused in the text (where XML forbids them, at their
+//! line and column) and in every name (C0, DEL and C1, by element and attribute), so a name
+//! that no URDF reader accepts or that would drive a terminal never enters a model.
 //!
 //! # Export ([`to_string`])
 //!
 //! The compiled robot: its link frames are the joint frames of [`Robot`] (every axis along
 //! local z), so the URDF has `axis xyz="0 0 1"` everywhere and each `<inertial>` gives the
 //! mass centre with `rpy="0 0 0"` and the inertia about the mass centre in link axes. Numbers
-//! are written in shortest round-trip form, so export then import gives the same numbers to
-//! the bit, except joint rotations, which pass through roll-pitch-yaw angles.
+//! are written by [`crate::text::round_trip`], so export then import gives the same numbers to
+//! the bit, except joint rotations, which pass through roll-pitch-yaw angles. Of the limits
+//! only what is known is written: `lower` and `upper`, and `effort` and `velocity` only when
+//! they are not 0 (unknown); a reader that requires them refuses the file rather than taking
+//! 0 for a real limit. Names are escaped by [`crate::text::xml_escape`].
 
 use super::samples::STANDARD_GRAVITY;
-use super::{Inertial, JointSpec, Limits, LinkSpec, Robot, RobotSpec};
+#[cfg(doc)]
+use super::Robot;
+use super::{Inertial, JointSpec, Limits, LinkSpec, RobotSpec};
+use crate::model::lines::LineIndex;
 use crate::spatial::{JointKind, Mat3, Sym3, TwistPropagation, Vec3};
+use crate::text::truncated;
 use crate::{Error, Result};
+use prescan::{Outline, QUOTE};
 use std::collections::{HashMap, VecDeque};
 use std::fmt::Write as _;
 use urdf_rs::JointType;
 
 mod diagnose;
+mod prescan;
+mod write;
+
+pub use prescan::{MAX_DEPTH, MAX_ELEMENTS};
+pub use write::to_string;
+
+/// Longest message text quoted from a reader (characters).
+const MESSAGE: usize = 300;
+/// Most names listed in one message; the rest are counted ("and N more").
+const NAMES: usize = 10;
 
 /// Parse URDF text into the spec of the serial chain from the root link to a tip (see the
 /// [module documentation](self) for the rules: tip choice, fixed-joint merging, lumping of
@@ -65,9 +97,11 @@ mod diagnose;
 ///
 /// # Errors
 /// [`Error::Parse`] naming the file, and where possible the link or joint and its line:
-/// malformed XML or numbers, missing or duplicated links, several roots, cycles, a branching
-/// tree without `tip`, an unknown `tip`, unsupported joint types or `<mimic>` on the chain,
-/// non-finite numbers, negative masses.
+/// malformed XML or numbers, a root element other than `<robot>`, control characters,
+/// missing or duplicated links, several roots, cycles, an unknown `tip`, unsupported joint
+/// types or `<mimic>` on the chain, non-finite or out-of-range numbers, negative masses and
+/// negative effort or velocity limits; [`Error::BranchingTree`] for a branching tree without
+/// `tip`; [`Error::TooLarge`] for the size, nesting, element, link and joint bounds.
 ///
 /// ```
 /// let urdf = r#"<robot name="pendulum">
@@ -89,96 +123,20 @@ mod diagnose;
 /// ```
 pub fn parse_str(text: &str, source: &str, tip: Option<&str>) -> Result<RobotSpec> {
     let err = |line: Option<usize>, message: String| Error::Parse { file: source.to_string(), line, message };
-    let urdf = urdf_rs::read_from_string(text).map_err(|e| match diagnose::diagnose(text) {
-        Some((line, message)) => err(Some(line), message),
-        None => err(None, format!("not a readable URDF: {e}")),
+    let lines = LineIndex::new(text);
+    let outline = prescan::prescan(text, &lines, source)?;
+    let patched = outline.with_default_velocity(text);
+    let urdf = urdf_rs::read_from_string(&patched).map_err(|e| match diagnose::diagnose(text, &lines) {
+        Some((line, message)) => err(Some(line), truncated(&message, MESSAGE)),
+        None => err(None, format!("not a readable URDF: {}", truncated(&e.to_string(), MESSAGE))),
     })?;
-    check_numbers(&urdf, text, source)?;
-    let tree = Tree::new(&urdf, text, source)?;
-    let path = tree.chain(tip).map_err(|m| err(None, m))?;
+    check_numbers(&urdf, &outline, source)?;
+    let tree = Tree::new(&urdf, &outline, source)?;
+    let path = tree.chain(tip, source)?;
     for &j in &path {
-        refuse_unsupported(&urdf.joints[j]).map_err(|m| err(line_of(text, "joint", &urdf.joints[j].name), m))?;
+        refuse_unsupported(&urdf.joints[j]).map_err(|m| err(outline.line("joint", &urdf.joints[j].name), m))?;
     }
     Ok(tree.build(&path, source))
-}
-
-/// Write a robot as URDF: a base link, one link per moving link with its `<inertial>`, and
-/// one joint per joint (`revolute`, `continuous` when a revolute joint has no limits, or
-/// `prismatic`) with its origin, `axis xyz="0 0 1"` and its limits when known.
-///
-/// ```
-/// use denoc::model::{self, urdf};
-/// let robot = model::bundled("planar-3r").unwrap();
-/// let text = urdf::to_string(&robot);
-/// let back = denoc::Robot::new(urdf::parse_str(&text, "planar-3r.urdf", None).unwrap()).unwrap();
-/// assert_eq!(back.dof(), 3);
-/// assert_eq!(back.links()[2].inertial, robot.links()[2].inertial);
-/// ```
-pub fn to_string(robot: &Robot) -> String {
-    let base = if robot.links().iter().any(|l| l.name == robot.base()) {
-        format!("{}_fixed", robot.base())
-    } else {
-        robot.base().to_string()
-    };
-    let mut out = String::new();
-    // `write!` to a String cannot fail.
-    let _ = writeln!(out, "<?xml version=\"1.0\"?>");
-    let _ = writeln!(out, "<!-- written by denoc: link frames are the joint frames, every joint axis is z -->");
-    let _ = writeln!(out, "<robot name=\"{}\">", escape(robot.name()));
-    let _ = writeln!(out, "  <link name=\"{}\"/>", escape(&base));
-    let mut parent = base;
-    for (joint, link) in robot.joints().iter().zip(robot.links()) {
-        let kind = match (joint.kind, joint.limits) {
-            (JointKind::Revolute, Some(_)) => "revolute",
-            (JointKind::Revolute, None) => "continuous",
-            (JointKind::Prismatic, _) => "prismatic",
-        };
-        let p = &joint.placement;
-        let _ = writeln!(out, "  <joint name=\"{}\" type=\"{kind}\">", escape(&joint.name));
-        let _ = writeln!(out, "    <parent link=\"{}\"/>", escape(&parent));
-        let _ = writeln!(out, "    <child link=\"{}\"/>", escape(&link.name));
-        let _ = writeln!(
-            out,
-            "    <origin xyz=\"{}\" rpy=\"{}\"/>",
-            triple(&p.translation.to_array()),
-            triple(&p.rotation.to_rpy())
-        );
-        let _ = writeln!(out, "    <axis xyz=\"0 0 1\"/>");
-        if let Some(l) = joint.limits {
-            let _ = writeln!(
-                out,
-                "    <limit lower=\"{:?}\" upper=\"{:?}\" effort=\"{:?}\" velocity=\"{:?}\"/>",
-                l.lower, l.upper, l.effort, l.velocity
-            );
-        }
-        let _ = writeln!(out, "  </joint>");
-        let i = &link.inertial;
-        let _ = writeln!(out, "  <link name=\"{}\">", escape(&link.name));
-        let _ = writeln!(out, "    <inertial>");
-        let _ = writeln!(out, "      <origin xyz=\"{}\" rpy=\"0 0 0\"/>", triple(&i.com.to_array()));
-        let _ = writeln!(out, "      <mass value=\"{:?}\"/>", i.mass);
-        let t = &i.inertia;
-        let _ = writeln!(
-            out,
-            "      <inertia ixx=\"{:?}\" ixy=\"{:?}\" ixz=\"{:?}\" iyy=\"{:?}\" iyz=\"{:?}\" izz=\"{:?}\"/>",
-            t.xx, t.xy, t.xz, t.yy, t.yz, t.zz
-        );
-        let _ = writeln!(out, "    </inertial>");
-        let _ = writeln!(out, "  </link>");
-        parent = link.name.clone();
-    }
-    let _ = writeln!(out, "</robot>");
-    out
-}
-
-/// Three numbers in shortest round-trip form, space separated.
-fn triple(v: &[f64; 3]) -> String {
-    format!("{:?} {:?} {:?}", v[0], v[1], v[2])
-}
-
-/// Text safe inside an XML attribute value.
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;").replace('\'', "&apos;")
 }
 
 /// The link/joint structure of a URDF, checked to be a tree with one root.
@@ -199,7 +157,7 @@ struct Tree<'u> {
 impl<'u> Tree<'u> {
     /// Index the links and joints; refuse duplicates, dangling references, several roots,
     /// links with two parents and cycles.
-    fn new(urdf: &'u urdf_rs::Robot, text: &str, source: &str) -> Result<Tree<'u>> {
+    fn new(urdf: &'u urdf_rs::Robot, outline: &Outline, source: &str) -> Result<Tree<'u>> {
         let err = |line: Option<usize>, message: String| Error::Parse { file: source.to_string(), line, message };
         if urdf.links.is_empty() {
             return Err(err(None, "the URDF defines no <link>".into()));
@@ -207,13 +165,15 @@ impl<'u> Tree<'u> {
         let mut index = HashMap::new();
         for (k, l) in urdf.links.iter().enumerate() {
             if index.insert(l.name.as_str(), k).is_some() {
-                return Err(err(line_of(text, "link", &l.name), format!("link name '{}' is used twice", l.name)));
+                let line = outline.lines("link", &l.name).get(1).copied();
+                return Err(err(line, format!("link name {} is used twice", quote(&l.name))));
             }
         }
         let mut joint_names = HashMap::new();
         for j in &urdf.joints {
             if joint_names.insert(j.name.as_str(), ()).is_some() {
-                return Err(err(line_of(text, "joint", &j.name), format!("joint name '{}' is used twice", j.name)));
+                let line = outline.lines("joint", &j.name).get(1).copied();
+                return Err(err(line, format!("joint name {} is used twice", quote(&j.name))));
             }
         }
         let n = urdf.links.len();
@@ -221,7 +181,7 @@ impl<'u> Tree<'u> {
         let mut children = vec![Vec::new(); n];
         let mut ends = Vec::with_capacity(urdf.joints.len());
         for (k, j) in urdf.joints.iter().enumerate() {
-            let line = line_of(text, "joint", &j.name);
+            let line = outline.line("joint", &j.name);
             let find = |role: &str, name: &str| {
                 index.get(name).copied().ok_or_else(|| {
                     err(
@@ -297,12 +257,22 @@ impl<'u> Tree<'u> {
 
     /// The joints from the root to the tip, in order: to the named link, or along the moving
     /// joints while the moving chain does not branch.
-    fn chain(&self, tip: Option<&str>) -> std::result::Result<Vec<usize>, String> {
+    ///
+    /// # Errors
+    /// [`Error::Parse`] for a tip that is no link, [`Error::BranchingTree`] without a tip
+    /// where the moving chain branches.
+    fn chain(&self, tip: Option<&str>, source: &str) -> Result<Vec<usize>> {
         let links = &self.urdf.links;
         let mut path = Vec::new();
         if let Some(tip) = tip {
-            let mut l = links.iter().position(|l| l.name == tip).ok_or_else(|| {
-                format!("tip link '{tip}' does not exist; the links are: {}", names(links.iter().map(|l| &l.name)))
+            let mut l = links.iter().position(|l| l.name == tip).ok_or_else(|| Error::Parse {
+                file: source.to_string(),
+                line: None,
+                message: format!(
+                    "tip link {} does not exist; the links are: {}",
+                    quote(tip),
+                    names(links.iter().map(|l| &l.name))
+                ),
             })?;
             while let Some(j) = self.parent_joint[l] {
                 path.push(j);
@@ -328,12 +298,11 @@ impl<'u> Tree<'u> {
                     let tips = self.order.iter().filter(|&&t| {
                         self.parent_joint[t].is_some_and(|j| is_moving(&self.urdf.joints[j])) && !self.moving_below[t]
                     });
-                    return Err(format!(
-                        "the tree branches at link '{}' into several moving chains; the tips are: {}. \
-                         Choose one with --tip NAME",
-                        links[l].name,
-                        names(tips.map(|&t| &links[t].name))
-                    ));
+                    return Err(Error::BranchingTree {
+                        file: source.to_string(),
+                        link: links[l].name.clone(),
+                        tips: tips.map(|&t| links[t].name.clone()).collect(),
+                    });
                 }
             }
         }
@@ -516,11 +485,11 @@ fn lumped(pieces: &[Piece]) -> Inertial {
 
 /// Refuse non-finite numbers anywhere in the file and negative masses, naming the link or
 /// joint and the field.
-fn check_numbers(urdf: &urdf_rs::Robot, text: &str, source: &str) -> Result<()> {
+fn check_numbers(urdf: &urdf_rs::Robot, outline: &Outline, source: &str) -> Result<()> {
     let bad = |tag: &str, name: &str, message: String| Error::Parse {
         file: source.to_string(),
-        line: line_of(text, tag, name),
-        message: format!("{tag} '{name}': {message}"),
+        line: outline.line(tag, name),
+        message: format!("{tag} {}: {message}", quote(name)),
     };
     let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
     let not_finite =
@@ -556,48 +525,43 @@ fn check_numbers(urdf: &urdf_rs::Robot, text: &str, source: &str) -> Result<()> 
                 return Err(bad("joint", &j.name, not_finite(field, v)));
             }
         }
+        for (field, v) in [("effort", l.effort), ("velocity", l.velocity)] {
+            if v < 0.0 {
+                return Err(bad(
+                    "joint",
+                    &j.name,
+                    format!("<limit {field}> {v} is negative: a limit of {field} is a magnitude (0 or more)"),
+                ));
+            }
+        }
     }
     Ok(())
 }
 
-/// Names quoted and comma separated, for messages.
-fn names<'a>(it: impl Iterator<Item = &'a String>) -> String {
-    it.map(|n| format!("'{n}'")).collect::<Vec<_>>().join(", ")
+/// Names quoted and comma separated, for messages: at most [`NAMES`] of them, each cut to
+/// [`QUOTE`] characters, the rest counted.
+fn names<'a>(mut it: impl Iterator<Item = &'a String>) -> String {
+    let mut out = it.by_ref().take(NAMES).map(|n| quote(n)).collect::<Vec<_>>().join(", ");
+    let rest = it.count();
+    if rest > 0 {
+        let _ = write!(out, " and {rest} more");
+    }
+    out
 }
 
-/// 1-based line of the element `<tag ... name="name" ...>` in `text`, if it can be found by
-/// a plain text search (a hint for messages, not a parser).
-fn line_of(text: &str, tag: &str, name: &str) -> Option<usize> {
-    let open = format!("<{tag}");
-    let mut from = 0;
-    while let Some(k) = text[from..].find(&open) {
-        let start = from + k;
-        let rest = &text[start + open.len()..];
-        from = start + open.len();
-        if !rest.starts_with(char::is_whitespace) {
-            continue;
-        }
-        let head = &rest[..rest.find('>').unwrap_or(rest.len())];
-        if attribute(head, "name") == Some(name) {
-            return Some(text[..start].matches('\n').count() + 1);
-        }
-    }
-    None
+/// `names` quoted and comma separated, at most ten of them, the rest counted ("and N
+/// more"): how [`Error::BranchingTree`] lists its tips.
+///
+/// ```
+/// let tips: Vec<String> = (1..=12).map(|k| format!("finger{k}")).collect();
+/// let list = denoc::model::urdf::name_list(&tips);
+/// assert!(list.starts_with("'finger1', 'finger2'") && list.ends_with("'finger10' and 2 more"));
+/// ```
+pub fn name_list(names_: &[String]) -> String {
+    names(names_.iter())
 }
 
-/// The value of attribute `key` in the text of an element's start tag.
-fn attribute<'a>(head: &'a str, key: &str) -> Option<&'a str> {
-    let mut rest = head;
-    while let Some(k) = rest.find(key) {
-        let preceded_by_space = rest[..k].ends_with(char::is_whitespace);
-        let after = rest[k + key.len()..].trim_start();
-        rest = &rest[k + key.len()..];
-        let Some(value) = after.strip_prefix('=').map(str::trim_start) else { continue };
-        let Some(quote) = value.chars().next().filter(|&q| q == '"' || q == '\'') else { continue };
-        if preceded_by_space {
-            let inner = &value[1..];
-            return inner.find(quote).map(|e| &inner[..e]);
-        }
-    }
-    None
+/// A name from the file in quotes, cut to [`QUOTE`] characters.
+fn quote(name: &str) -> String {
+    format!("'{}'", truncated(name, QUOTE))
 }

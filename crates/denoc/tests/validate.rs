@@ -69,3 +69,19 @@ fn every_bundled_arm_is_far_inside_the_scale_limit() {
         assert!(worst < 1e-90 * MAX_INERTIA_TERM, "{name}: {worst}");
     }
 }
+
+#[test]
+fn control_characters_in_names_are_refused_even_in_a_hand_built_spec() {
+    for bad in ["link\u{1b}[2J", "a\nerror: forged", "nul\u{0}", "del\u{7f}"] {
+        let mut spec = bundled_spec("planar-2r").unwrap();
+        spec.links[1].name = bad.to_string();
+        let e = errors(spec);
+        assert!(
+            e.iter().any(|p| p.kind == "link" && p.field == "name" && !p.name.chars().any(char::is_control)),
+            "{e:?}"
+        );
+    }
+    let mut spec = bundled_spec("planar-2r").unwrap();
+    spec.joints[0].name = "j\u{9b}1".to_string(); // C1 CSI
+    assert!(errors(spec).iter().any(|p| p.kind == "joint" && p.field == "name"));
+}

@@ -17,14 +17,14 @@ pub mod urdf;
 mod validate;
 
 pub use dh::{DhConvention, DhRow, DhTable};
-pub use parameters::{
-    spatial_inertia_of, standard_parameters_of, written_parameter_names, LinkParameters, StandardParameter,
-};
 pub use load::{
     bundled, bundled_spec, load, load_spec, load_spec_with_values, load_with_values, LoadOptions, MAX_LINKS,
     MAX_MODEL_BYTES,
 };
 pub(crate) use load::{check_serial_tip, resolve, Source};
+pub use parameters::{
+    spatial_inertia_of, standard_parameters_of, written_parameter_names, LinkParameters, StandardParameter,
+};
 pub use robot::{Inertial, Joint, JointSpec, Limits, Link, LinkSpec, Robot, RobotSpec};
 pub use symbolic_model::{parse_set, Symbol, SymbolicModel};
 pub use validate::{check_inertial, Problem, Severity, INERTIA_RTOL, MAX_INERTIA_TERM};

@@ -89,6 +89,17 @@ pub fn check_spec(spec: &RobotSpec) -> Vec<Problem> {
             format!("gravity {:?} is not finite", spec.gravity.to_array()),
         ));
     }
+    let named = spec.joints.iter().map(|j| ("joint", &j.name)).chain(spec.links.iter().map(|l| ("link", &l.name)));
+    for (kind, name) in named.chain([("model", &spec.name), ("link", &spec.base)]) {
+        if let Some((at, c)) = crate::text::control_character(name) {
+            let message = format!(
+                "the name holds the control character U+{:04X} at byte {at}: no URDF reader accepts it and a \
+                 terminal would act on it",
+                c as u32
+            );
+            out.push(problem(E, kind, &crate::text::terminal_safe(name), "name", message));
+        }
+    }
     let mut seen = HashSet::new();
     for j in &spec.joints {
         if !seen.insert(&j.name) {

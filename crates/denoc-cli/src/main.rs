@@ -20,7 +20,7 @@ macro_rules! println {
 
 mod cmd;
 mod format;
-mod json;
+
 mod load;
 mod output;
 mod stdout;
@@ -310,7 +310,7 @@ fn run(cli: Cli) -> anyhow::Result<bool> {
                 warning::print(format_args!("warning: {s}"));
             }
             if a.json {
-                println!("{}", json::to_string(&d)?);
+                println!("{}", denoc::json::to_string(&d)?);
             } else {
                 print!("{}", cmd::dynamics::render(&robot, &state, &d));
             }
@@ -353,7 +353,7 @@ fn run(cli: Cli) -> anyhow::Result<bool> {
             }
             let r = denoc::bench::time_kernels(&robot, &opts)?;
             if a.json {
-                println!("{}", json::to_string(&cmd::bench::to_json(&r))?);
+                println!("{}", denoc::json::to_string(&cmd::bench::to_json(&r))?);
             } else {
                 print!("{}", cmd::bench::render(&r));
             }

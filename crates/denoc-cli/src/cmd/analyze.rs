@@ -49,7 +49,7 @@ pub fn run(args: &AnalyzeArgs, tip: Option<&str>) -> anyhow::Result<bool> {
         }
         let a = analyze_symbolic(&model, &SymbolicOptions { set: args.set.clone() })?;
         if args.json {
-            println!("{}", crate::json::to_string_pretty(&a.to_json())?);
+            println!("{}", denoc::json::to_string_pretty(&a.to_json())?);
         } else if args.latex {
             print!("{}", a.to_latex());
         } else {

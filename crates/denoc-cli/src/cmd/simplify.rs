@@ -477,7 +477,7 @@ pub fn run(robot: &Robot, args: &SimplifyArgs) -> anyhow::Result<bool> {
         written = Some(path.display().to_string());
     }
     if args.json {
-        println!("{}", crate::json::to_string(&to_json(robot, &report, written.as_deref()))?);
+        println!("{}", denoc::json::to_string(&to_json(robot, &report, written.as_deref()))?);
     } else {
         print!("{}", render(robot, &args.model, &report, written.as_deref(), args.out.as_deref()));
     }

@@ -383,7 +383,7 @@ pub fn run(robot: &Robot, args: &SimulateArgs) -> anyhow::Result<()> {
             stats: run.stats,
             output: args.out.as_ref().map(|p| p.display().to_string()),
         };
-        println!("{}", crate::json::to_string(&summary)?);
+        println!("{}", denoc::json::to_string(&summary)?);
     } else {
         print!("{}", render(robot, &scenario, &outcome));
         if let Some(path) = &args.out {

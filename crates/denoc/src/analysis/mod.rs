@@ -278,7 +278,7 @@ impl Analysis {
     /// Never in practice (serde_json failing on a plain struct); reported as
     /// [`Error::Unsupported`].
     pub fn to_json(&self) -> Result<String> {
-        serde_json::to_string_pretty(self).map_err(|e| Error::Unsupported(format!("JSON output failed: {e}")))
+        crate::json::to_string_pretty(self)
     }
 }
 

@@ -290,7 +290,7 @@ impl Trajectory {
     /// ```
     pub fn to_json(&self) -> String {
         // a struct of strings, numbers and vectors always serializes
-        serde_json::to_string_pretty(self).unwrap_or_default()
+        crate::json::to_string_pretty(self).unwrap_or_default()
     }
     /// [`Trajectory::to_json`] into a file.
     ///

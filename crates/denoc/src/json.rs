@@ -1,10 +1,12 @@
-//! The one way `--json` output is written: serde_json, with every `-0.0` written as `0.0`.
+//! The one way denoc writes JSON (the CLI's `--json`, `Analysis::to_json`, a simulation
+//! record's JSON): serde_json, with every `-0.0` written as `0.0`.
 //!
 //! A negative zero is a real `f64` (e.g. a zero times a negative number) but no reader wants
 //! it: a diff of two runs shows `-0.0` against `0.0`, and JavaScript's `Object.is` tells them
 //! apart. Writing numbers through one formatter here covers every command, keeps the keys in
 //! the order the types give them and changes nothing else.
 
+use crate::{Error, Result};
 use serde::Serialize;
 use serde_json::ser::{CompactFormatter, Formatter, PrettyFormatter};
 use std::io::{self, Write};
@@ -12,8 +14,17 @@ use std::io::{self, Write};
 /// `value` as one line of JSON, without negative zeros.
 ///
 /// # Errors
-/// Serialization failed (a map with non-string keys; not produced by denoc's types).
-pub fn to_string(value: &impl Serialize) -> anyhow::Result<String> {
+/// [`Error::Output`] when serialization fails (a map with non-string keys; not produced by
+/// denoc's types).
+///
+/// ```
+/// let robot = denoc::model::bundled("planar-2r").unwrap();
+/// let mut ws = denoc::dynamics::Workspace::new(&robot);
+/// let g = denoc::dynamics::gravity(&robot, &mut ws, &[0.0, 0.0]).unwrap();
+/// // -0.0 (a zero torque times a negative number) would be written "-0.0" by serde_json alone
+/// assert_eq!(denoc::json::to_string(&[-0.0, g[1]]).unwrap(), format!("[0.0,{:?}]", g[1]));
+/// ```
+pub fn to_string(value: &impl Serialize) -> Result<String> {
     write(value, NoNegativeZero(CompactFormatter))
 }
 
@@ -21,14 +32,22 @@ pub fn to_string(value: &impl Serialize) -> anyhow::Result<String> {
 ///
 /// # Errors
 /// As [`to_string`].
-pub fn to_string_pretty(value: &impl Serialize) -> anyhow::Result<String> {
+///
+/// ```
+/// let text = denoc::json::to_string_pretty(&serde_json::json!({"x": -0.0})).unwrap();
+/// assert_eq!(text, "{\n  \"x\": 0.0\n}");
+/// ```
+pub fn to_string_pretty(value: &impl Serialize) -> Result<String> {
     write(value, NoNegativeZero(PrettyFormatter::new()))
 }
 
-fn write<F: Formatter>(value: &impl Serialize, formatter: F) -> anyhow::Result<String> {
+fn write<F: Formatter>(value: &impl Serialize, formatter: F) -> Result<String> {
+    let fail = |reason: String| Error::Output { what: "JSON".into(), reason };
     let mut out = Vec::new();
-    value.serialize(&mut serde_json::Serializer::with_formatter(&mut out, formatter))?;
-    Ok(String::from_utf8(out)?)
+    value
+        .serialize(&mut serde_json::Serializer::with_formatter(&mut out, formatter))
+        .map_err(|e| fail(e.to_string()))?;
+    String::from_utf8(out).map_err(|e| fail(e.to_string()))
 }
 
 /// A serde_json formatter writing `-0.0` as `0.0` and otherwise exactly as the one it wraps.

@@ -20,7 +20,7 @@
 //! (`I_xy = −∫ x y dm`), as in [`SpatialInertia`]'s [`Sym3`].
 
 use crate::spatial::{SpatialInertia, Sym3, Vec3};
-use nalgebra::{Matrix3, Matrix4, SMatrix, SVector, Vector3};
+use nalgebra::{Matrix3, Matrix4, Vector3};
 use std::ops::{Add, Sub};
 
 /// The ten standard inertial parameters of one link, in the order
@@ -207,72 +207,7 @@ pub(crate) fn sorted_eigenvalues(m: &Matrix4<f64>) -> [f64; 4] {
     e
 }
 
-/// Eigenvalues λ and orthonormal eigenvectors V (columns) of the symmetric part of a small
-/// matrix, `A = V diag(λ) Vᵀ`, by the cyclic Jacobi method (Golub & Van Loan, *Matrix
-/// Computations*, 4th ed., §8.5.2): sweeps of plane rotations, each zeroing one off-diagonal
-/// pair, until the off-diagonal part is below rounding of ‖A‖ (quadratic convergence; a
-/// handful of sweeps for 3x3 and 4x4). Eigenvalues come unsorted.
-///
-/// Why not nalgebra's `SymmetricEigen`: in nalgebra 0.33 it can return eigenvectors paired
-/// with the wrong eigenvalues for some 4x4 matrices (dimforge/nalgebra issue 1109; it happens
-/// here for nearly diagonal pseudo-inertias with eigenvalues ±λ, a reconstruction error of
-/// order ‖A‖), which would silently break the exactness of the projections. Jacobi is
-/// simple, unconditionally convergent and accurate to rounding.
-///
-/// ```
-/// use denoc::design::symmetric_eigen;
-/// use nalgebra::Matrix4;
-/// let a = Matrix4::new(-2.7, 1e-15, 0.0, 0.0, 1e-15, 2.7, 0.0, 0.0, 0.0, 0.0, 1e-16, 0.0, 0.0, 0.0, 0.0, 0.0);
-/// let (lambda, v) = symmetric_eigen(&a);
-/// let back = v * Matrix4::from_diagonal(&lambda) * v.transpose();
-/// assert!((back - a).norm() < 1e-14);
-/// ```
-pub fn symmetric_eigen<const D: usize>(a: &SMatrix<f64, D, D>) -> (SVector<f64, D>, SMatrix<f64, D, D>) {
-    let mut a = (a + a.transpose()) * 0.5;
-    let mut v = SMatrix::<f64, D, D>::identity();
-    let total = a.norm_squared();
-    for _sweep in 0..64 {
-        let off: f64 = (0..D).flat_map(|p| (p + 1..D).map(move |q| (p, q))).map(|(p, q)| a[(p, q)] * a[(p, q)]).sum();
-        if off <= 1e-36 * total || off == 0.0 {
-            break;
-        }
-        for p in 0..D {
-            for q in p + 1..D {
-                let apq = a[(p, q)];
-                if apq == 0.0 {
-                    continue;
-                }
-                // τ = (a_qq − a_pp) / (2 a_pq), t = tan θ the smaller root of t² + 2τt − 1 = 0
-                let tau = (a[(q, q)] - a[(p, p)]) / (2.0 * apq);
-                let t = if tau.abs() > 1e150 {
-                    0.5 / tau
-                } else {
-                    let sign = if tau >= 0.0 { 1.0 } else { -1.0 };
-                    sign / (tau.abs() + (1.0 + tau * tau).sqrt())
-                };
-                let c = 1.0 / (1.0 + t * t).sqrt();
-                let s = t * c;
-                // A ← Jᵀ A J, V ← V J with J the rotation by θ in the (p, q) plane
-                for k in 0..D {
-                    let (akp, akq) = (a[(k, p)], a[(k, q)]);
-                    a[(k, p)] = c * akp - s * akq;
-                    a[(k, q)] = s * akp + c * akq;
-                }
-                for k in 0..D {
-                    let (apk, aqk) = (a[(p, k)], a[(q, k)]);
-                    a[(p, k)] = c * apk - s * aqk;
-                    a[(q, k)] = s * apk + c * aqk;
-                }
-                for k in 0..D {
-                    let (vkp, vkq) = (v[(k, p)], v[(k, q)]);
-                    v[(k, p)] = c * vkp - s * vkq;
-                    v[(k, q)] = s * vkp + c * vkq;
-                }
-            }
-        }
-    }
-    (a.diagonal(), v)
-}
+pub use crate::linalg::symmetric_eigen;
 
 /// Exact Frobenius-norm projection of the symmetric matrix `y` onto `{X : X − floor ⪰ 0}`:
 /// `floor + V max(Λ, 0) Vᵀ` where `y − floor = V Λ Vᵀ` ([`symmetric_eigen`]). The Frobenius

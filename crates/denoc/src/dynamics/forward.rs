@@ -7,7 +7,7 @@ use super::kinematics::update_joint_placements;
 use super::workspace::{check_vector, Workspace};
 use super::JointMatrix;
 use crate::spatial::{JointKind, Mat3, SpatialInertia, Sym3, Twist, Vec3, Wrench};
-use crate::{Error, Result, Robot};
+use crate::{linalg, Error, Result, Robot};
 
 /// Buffers of the forward-dynamics kernels.
 #[derive(Clone, Debug)]
@@ -325,9 +325,8 @@ fn nonlinear_effects_at_positions<'w>(robot: &Robot, ws: &'w mut Workspace, qd: 
 /// d_j = i_jj − Σ_{k<j} l_jk² d_k,  l_ij = (i_ij − Σ_{k<j} l_ik l_jk d_k) / d_j   (i > j)
 /// L y = τ − n,  z = D⁻¹ y,  Lᵀ θ̈ = z
 /// ```
-/// The dense LDLᵀ factorisation (no square roots) is written out here rather than taken
-/// from nalgebra because it must run in place on the workspace buffers: nalgebra's
-/// decompositions of a `DMatrix` allocate their result. Equal to [`forward_dynamics`] up
+/// The dense LDLᵀ factorisation (no square roots) is [`crate::linalg::ldl`], in place on the
+/// workspace buffers. Equal to [`forward_dynamics`] up
 /// to rounding; that one is O(n) and faster for all but the shortest chains.
 ///
 /// | symbol | code | type |
@@ -368,55 +367,10 @@ pub fn forward_dynamics_cholesky<'w>(
     gim_at_positions(robot, ws);
     let b = &mut ws.forward;
     b.ldl.as_mut_slice().copy_from_slice(ws.gim.as_slice());
-    ldl_in_place(&mut b.ldl, &mut b.scratch)?;
+    linalg::ldl(b.ldl.as_mut_slice(), n, &mut b.scratch)?;
     for i in 0..n {
         b.qdd[i] = tau[i] - ws.tau[i];
     }
-    ldl_solve(&b.ldl, &mut b.qdd);
+    linalg::ldl_solve(b.ldl.as_slice(), &mut b.qdd)?;
     Ok(&b.qdd)
-}
-
-/// LDLᵀ of a symmetric matrix in place (reads and writes the lower triangle).
-fn ldl_in_place(m: &mut JointMatrix, t: &mut [f64]) -> Result<()> {
-    let n = m.dof();
-    let a = m.as_mut_slice();
-    for j in 0..n {
-        // t_k = l_jk d_k;  d_j = i_jj − Σ_k l_jk t_k
-        let mut d = a[j * n + j];
-        for k in 0..j {
-            t[k] = a[j * n + k] * a[k * n + k];
-            d -= a[j * n + k] * t[k];
-        }
-        if d <= 0.0 || d.is_nan() {
-            return Err(Error::SingularInertia { joint: j + 1, pivot: j, value: d });
-        }
-        a[j * n + j] = d;
-        // l_ij = (i_ij − Σ_k l_ik t_k) / d_j
-        let d_inv = 1.0 / d;
-        for i in j + 1..n {
-            let row = &a[i * n..i * n + j];
-            let s: f64 = row.iter().zip(&t[..j]).map(|(l, t)| l * t).sum();
-            a[i * n + j] = (a[i * n + j] - s) * d_inv;
-        }
-    }
-    Ok(())
-}
-
-/// Solve L D Lᵀ x = b in place, with the factors of [`ldl_in_place`].
-fn ldl_solve(m: &JointMatrix, x: &mut [f64]) {
-    let n = m.dof();
-    let a = m.as_slice();
-    // L y = b
-    for i in 0..n {
-        let s: f64 = a[i * n..i * n + i].iter().zip(&x[..i]).map(|(l, y)| l * y).sum();
-        x[i] -= s;
-    }
-    // z = D⁻¹ y;  Lᵀ x = z
-    for i in (0..n).rev() {
-        let mut s = x[i] / a[i * n + i];
-        for k in i + 1..n {
-            s -= a[k * n + i] * x[k];
-        }
-        x[i] = s;
-    }
 }

@@ -1,6 +1,6 @@
-//! Timing harness: the median time per call of each dynamics kernel on one arm, measured
-//! the way the Pinocchio harness measures its algorithms, so the numbers compare
-//! (`anchors/pinocchio/README.md`, "Timing method").
+//! Timing harness: the median time per call of each dynamics kernel on one arm. The
+//! Pinocchio harness `scripts/pinocchio/bench.cpp` times Pinocchio's counterparts by the same
+//! steps, so the numbers compare (docs/benchmarks.md).
 //!
 //! Method:
 //! * [`STATES`] = 64 random states are generated before any timing from a seeded ChaCha8
@@ -165,7 +165,7 @@ pub fn random_states(robot: &Robot, count: usize, seed: u64) -> States {
 /// the default options).
 ///
 /// # Errors
-/// [`Error::Unsupported`] when `opts.batches` is 0; any kernel error on one of the random
+/// [`Error::InvalidOption`] when `opts.batches` is 0; any kernel error on one of the random
 /// states (e.g. [`Error::SingularInertia`]), before timing starts.
 ///
 /// ```
@@ -177,7 +177,11 @@ pub fn random_states(robot: &Robot, count: usize, seed: u64) -> States {
 /// ```
 pub fn time_kernels(robot: &Robot, opts: &BenchOptions) -> Result<BenchReport> {
     if opts.batches == 0 {
-        return Err(Error::Unsupported("bench: the number of batches must be at least 1".into()));
+        return Err(Error::InvalidOption {
+            what: "batches".into(),
+            value: "0".into(),
+            reason: "the median needs at least one timed batch".into(),
+        });
     }
     let s = random_states(robot, STATES, opts.seed);
     let mut ws = Workspace::new(robot);
@@ -318,6 +322,6 @@ mod tests {
     fn zero_batches_is_refused() {
         let robot = model::bundled("planar-2r").unwrap();
         let opts = BenchOptions { batches: 0, ..BenchOptions::quick() };
-        assert!(matches!(time_kernels(&robot, &opts), Err(Error::Unsupported(_))));
+        assert!(matches!(time_kernels(&robot, &opts), Err(Error::InvalidOption { ref what, .. }) if what == "batches"));
     }
 }

@@ -1,8 +1,9 @@
 //! Identities between independent routes on seeded random chains of 1–12 joints mixing
 //! revolute and prismatic joints (style.md: the most trusted kind of test).
 
-use denoc::dynamics::{self, reference::DenocMatrices, JointPosition, Workspace};
+use denoc::dynamics::{self, reference::DenocMatrices, Gravity, Workspace};
 use denoc::model::samples::random_chain;
+use denoc::spatial::JointPosition;
 use denoc::Robot;
 use nalgebra::{DMatrix, DVector};
 use rand::{Rng, SeedableRng};
@@ -59,7 +60,15 @@ fn gim_columns_are_inverse_dynamics_of_unit_accelerations_without_gravity() {
         for j in 0..n {
             let mut e = vec![0.0; n];
             e[j] = 1.0;
-            let tau = dynamics::inverse_dynamics_at(&robot, &mut ws, &position, &vec![0.0; n], &e, false).unwrap();
+            let tau = dynamics::inverse_dynamics_from_positions(
+                &robot,
+                &mut ws,
+                &position,
+                &vec![0.0; n],
+                &e,
+                Gravity::Omitted,
+            )
+            .unwrap();
             columns.set_column(j, &DVector::from_row_slice(tau));
         }
         assert!(rel(&gim, &columns) < EXACT_RTOL, "{}", robot.name());
@@ -151,13 +160,15 @@ fn generic_kernels_on_cos_sin_pairs_equal_the_f64_entry_points() {
             })
             .collect();
         let a = dynamics::gim(&robot, &mut ws, &q).unwrap().clone();
-        let b = dynamics::gim_at(&robot, &mut ws, &position).unwrap().clone();
+        let b = dynamics::gim_from_positions(&robot, &mut ws, &position).unwrap().clone();
         assert_eq!(a, b);
         let a = dynamics::inverse_dynamics(&robot, &mut ws, &q, &qd, &qdd).unwrap().to_vec();
-        let b = dynamics::inverse_dynamics_at(&robot, &mut ws, &position, &qd, &qdd, true).unwrap().to_vec();
+        let b = dynamics::inverse_dynamics_from_positions(&robot, &mut ws, &position, &qd, &qdd, Gravity::Included)
+            .unwrap()
+            .to_vec();
         assert_eq!(a, b);
         let a = dynamics::gravity(&robot, &mut ws, &q).unwrap().to_vec();
-        let b = dynamics::gravity_at(&robot, &mut ws, &position).unwrap().to_vec();
+        let b = dynamics::gravity_from_positions(&robot, &mut ws, &position).unwrap().to_vec();
         assert_eq!(a, b);
     }
 }

@@ -1,8 +1,9 @@
 //! The symbolic scalar: ring axioms, the canonical S² rule, exactness, the Fourier form,
 //! and the generic kernels run on `Robot<Poly>` compared with the f64 kernels.
 
-use denoc::dynamics::{self, JointPosition, Workspace};
+use denoc::dynamics::{self, Workspace};
 use denoc::model::{self, samples, Inertial, Link};
+use denoc::spatial::JointPosition;
 use denoc::spatial::{JointKind, Sym3, Vec3};
 use denoc::symbolic::{Atom, AtomNames, Coefficient, Monomial, Poly};
 use denoc::{Robot, Scalar};
@@ -205,8 +206,8 @@ fn check_against_f64(robot: &Robot, seed: u64) -> usize {
     let sym = robot.map(|x| Poly::from_f64(*x));
     let mut ws = Workspace::new(&sym);
     let pos = symbolic_positions(robot);
-    let gim = dynamics::gim_at(&sym, &mut ws, &pos).unwrap().clone();
-    let grav = dynamics::gravity_at(&sym, &mut ws, &pos).unwrap().to_vec();
+    let gim = dynamics::gim_from_positions(&sym, &mut ws, &pos).unwrap().clone();
+    let grav = dynamics::gravity_from_positions(&sym, &mut ws, &pos).unwrap().to_vec();
     let n = robot.dof();
     // M_IJ (I ≤ J) does not depend on joints 1..I, has degree ≤ 1 in joints I+1..J and
     // ≤ 2 in joints J+1..n (trigonometric or polynomial degree; paper-notes §5): exact
@@ -293,7 +294,7 @@ fn bundled_symbolic(name: &str) -> (Robot, Robot<Poly>, Vec<JointPosition<Poly>>
 fn planar_2r_structure_is_decided_exactly() {
     let (_, sym, pos) = bundled_symbolic("planar-2r");
     let mut ws = Workspace::new(&sym);
-    let gim = dynamics::gim_at(&sym, &mut ws, &pos).unwrap();
+    let gim = dynamics::gim_from_positions(&sym, &mut ws, &pos).unwrap();
     assert!(gim.at(1, 1).is_constant(), "M22 = {}", gim.at(1, 1));
     assert_eq!(gim.at(0, 0).depends_on_joints().into_iter().collect::<Vec<_>>(), [1]);
     assert_eq!(gim.at(0, 1).depends_on_joints().into_iter().collect::<Vec<_>>(), [1]);
@@ -312,7 +313,7 @@ fn planar_2r_structure_is_decided_exactly() {
 fn saha_fig3_has_vanishing_i21_and_i31_exactly() {
     let (_, sym, pos) = bundled_symbolic("saha2006-fig3");
     let mut ws = Workspace::new(&sym);
-    let gim = dynamics::gim_at(&sym, &mut ws, &pos).unwrap();
+    let gim = dynamics::gim_from_positions(&sym, &mut ws, &pos).unwrap();
     assert!(gim.at(1, 0).is_zero(), "i21 = {}", gim.at(1, 0));
     assert!(gim.at(2, 0).is_zero(), "i31 = {}", gim.at(2, 0));
     // i33 is a constant, i32 varies with θ3 only
@@ -347,7 +348,7 @@ fn gim_is_linear_in_a_symbolic_mass() {
         let sym = with_symbolic_mass(&robot, k, m);
         let pos = symbolic_positions(&robot);
         let mut ws = Workspace::new(&sym);
-        let gim = dynamics::gim_at(&sym, &mut ws, &pos).unwrap().clone();
+        let gim = dynamics::gim_from_positions(&sym, &mut ws, &pos).unwrap().clone();
         let true_mass = robot.links()[k].inertial.mass;
         let mut wf = Workspace::new(&robot);
         let q: Vec<f64> = (0..robot.dof()).map(|i| 0.3 + 0.7 * i as f64).collect();
@@ -436,8 +437,8 @@ fn fully_symbolic_inertial_parameters_evaluate_to_the_f64_kernels() {
         let (sym, values) = fully_symbolic(&robot, &mut names);
         let pos = symbolic_positions(&robot);
         let mut ws = Workspace::new(&sym);
-        let gim = dynamics::gim_at(&sym, &mut ws, &pos).unwrap().clone();
-        let grav = dynamics::gravity_at(&sym, &mut ws, &pos).unwrap().to_vec();
+        let gim = dynamics::gim_from_positions(&sym, &mut ws, &pos).unwrap().clone();
+        let grav = dynamics::gravity_from_positions(&sym, &mut ws, &pos).unwrap().to_vec();
         let q: Vec<f64> = (0..robot.dof()).map(|i| -0.4 + 0.9 * i as f64).collect();
         let at = |a: Atom| match a {
             Atom::Param(_) => values.iter().find(|(p, _)| *p == a).map(|(_, v)| *v).unwrap(),
@@ -476,7 +477,7 @@ fn printing_uses_parameter_names_and_paper_numbering() {
     let sym = with_symbolic_mass(&robot, 1, m2);
     let pos = symbolic_positions(&robot);
     let mut ws = Workspace::new(&sym);
-    let gim = dynamics::gim_at(&sym, &mut ws, &pos).unwrap();
+    let gim = dynamics::gim_from_positions(&sym, &mut ws, &pos).unwrap();
     let text = gim.at(0, 1).to_text(&names);
     assert!(text.contains("m2") && text.contains("C2") && !text.contains("C1"), "{text}");
     // M12 = I2zz + m2 (a2²/4 + a1 a2/2 C2) = I2zz + m2 (0.16 + 0.4 C2)

@@ -2,9 +2,10 @@
 //! (its `Robot<Poly>` against the f64 kernels on `substitute(values)`), the paper's Fig. 3
 //! expressions, `--set` values and the error messages.
 
-use denoc::dynamics::{self, JointPosition, Workspace};
+use denoc::dynamics::{self, Workspace};
 use denoc::model::symbolic_model::inertial_symbol_names;
 use denoc::model::{self, parse_set, samples, toml_format, SymbolicModel};
+use denoc::spatial::JointPosition;
 use denoc::spatial::{JointKind, Mat3};
 use denoc::symbolic::{Atom, Poly};
 use denoc::{Error, Robot, Scalar};
@@ -97,8 +98,8 @@ fn symbolic_against_numeric(model: &SymbolicModel, seed: u64, trials: usize) -> 
     let n = model.robot.dof();
     let mut ws = Workspace::new(&model.robot);
     let atoms = model.joint_atoms();
-    let gim = dynamics::gim_at(&model.robot, &mut ws, &atoms).unwrap().clone();
-    let gravity = dynamics::gravity_at(&model.robot, &mut ws, &atoms).unwrap().to_vec();
+    let gim = dynamics::gim_from_positions(&model.robot, &mut ws, &atoms).unwrap().clone();
+    let gravity = dynamics::gravity_from_positions(&model.robot, &mut ws, &atoms).unwrap().to_vec();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut worst: f64 = 0.0;
     for _ in 0..trials {
@@ -237,7 +238,7 @@ fn a_symbol_may_be_used_in_several_places_and_without_a_default() {
     assert_eq!(model.missing(), ["m"]);
     // symbolic analysis needs no value: i22 = 0.1 + m L²... contains m
     let mut ws = Workspace::new(&model.robot);
-    let gim = dynamics::gim_at(&model.robot, &mut ws, &model.joint_atoms()).unwrap();
+    let gim = dynamics::gim_from_positions(&model.robot, &mut ws, &model.joint_atoms()).unwrap();
     assert!(gim.at(0, 0).atoms().contains(&model.atom("m").unwrap()));
     // a numeric build needs one
     let (line, msg) = parse_message(model.substitute(&[]));
@@ -375,7 +376,7 @@ inertia = { xx = "I3xx", yy = "I3yy", zz = "I3zz", xy = "I3xy", xz = "I3xz", yz 
 fn fig3_gim_with_zeros(zeros: &[&str]) -> (SymbolicModel, Vec<Vec<Poly>>) {
     let model = fig3();
     let mut ws = Workspace::new(&model.robot);
-    let gim = dynamics::gim_at(&model.robot, &mut ws, &model.joint_atoms()).unwrap().to_rows();
+    let gim = dynamics::gim_from_positions(&model.robot, &mut ws, &model.joint_atoms()).unwrap().to_rows();
     let gim = gim
         .into_iter()
         .map(|row| {

@@ -1,6 +1,6 @@
 //! The Coriolis matrix C(θ, θ̇) in Christoffel form, by an O(n²) composite-body recursion.
 
-use super::kinematics::forward_kinematics_at_positions;
+use super::kinematics::{forward_kinematics_from_workspace, is_branched};
 use super::workspace::{check_vector, Workspace};
 use super::JointMatrix;
 use crate::spatial::{JointKind, SpatialInertia, Sym3, Twist, Vec3, Wrench};
@@ -8,7 +8,7 @@ use crate::{Result, Robot};
 
 /// Buffers of the Coriolis kernel: base-frame motion subspaces and composite quantities.
 #[derive(Clone, Debug)]
-pub struct Buffers {
+pub(crate) struct Buffers {
     /// S_i: joint i's unit twist in the base frame (at the base origin).
     s: Vec<Twist>,
     /// Ṡ_i = v_i × S_i.
@@ -27,13 +27,7 @@ pub struct Buffers {
 
 impl Buffers {
     /// Buffers for `n` joints.
-    ///
-    /// ```
-    /// // normally built inside `Workspace::new`; on its own it holds an n x n result matrix
-    /// let b = denoc::dynamics::coriolis::Buffers::new(3);
-    /// assert!(format!("{b:?}").contains("c: JointMatrix { n: 3,"));
-    /// ```
-    pub fn new(n: usize) -> Self {
+    pub(crate) fn new(n: usize) -> Self {
         Buffers {
             s: vec![Twist::zero(); n],
             s_dot: vec![Twist::zero(); n],
@@ -99,15 +93,19 @@ impl Buffers {
 pub fn coriolis<'w>(robot: &Robot, ws: &'w mut Workspace, q: &[f64], qd: &[f64]) -> Result<&'w JointMatrix> {
     ws.set_q(robot, q)?;
     check_vector(robot, "qd", qd)?;
-    Ok(coriolis_at_positions(robot, ws, qd))
+    Ok(coriolis_from_workspace(robot, ws, qd))
 }
 
 /// [`coriolis`] at the positions already in the workspace.
-pub(crate) fn coriolis_at_positions<'w>(robot: &Robot, ws: &'w mut Workspace, qd: &[f64]) -> &'w JointMatrix {
+pub(crate) fn coriolis_from_workspace<'w>(robot: &Robot, ws: &'w mut Workspace, qd: &[f64]) -> &'w JointMatrix {
     let n = robot.dof();
-    forward_kinematics_at_positions(robot, ws);
+    forward_kinematics_from_workspace(robot, ws);
     let b = &mut ws.coriolis;
     let (joints, parents, inertias) = (robot.joints(), robot.parents(), robot.spatial_inertias());
+    // bodies on different branches of a branched chain couple through no entry
+    if is_branched(parents) {
+        b.c.as_mut_slice().fill(0.0);
+    }
     // S_i = ⁰X_i p_i, v_i = v_{i−1} + S_i θ̇_i, Ṡ_i = v_i × S_i; I_i, İ_i, h_i = I_i v_i
     for i in 0..n {
         let x = &ws.world[i];

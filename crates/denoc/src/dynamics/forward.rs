@@ -1,8 +1,8 @@
 //! Forward dynamics θ̈ = I⁻¹(τ − C θ̇ − g): the recursive O(n) articulated-body algorithm,
 //! and the O(n³) route through the GIM and an LDLᵀ factorisation.
 
-use super::gim::gim_at_positions;
-use super::inverse::inverse_dynamics_at_positions;
+use super::gim::gim_from_workspace;
+use super::inverse::{inverse_dynamics_from_workspace, Gravity};
 use super::kinematics::update_joint_placements;
 use super::workspace::{check_vector, Workspace};
 use super::JointMatrix;
@@ -11,7 +11,7 @@ use crate::{linalg, Error, Result, Robot};
 
 /// Buffers of the forward-dynamics kernels.
 #[derive(Clone, Debug)]
-pub struct Buffers {
+pub(crate) struct Buffers {
     /// Articulated-body inertias M̂_i (frame i).
     articulated: Vec<ArticulatedInertia>,
     /// Bias wrenches ŵ_i (frame i).
@@ -36,13 +36,7 @@ pub struct Buffers {
 
 impl Buffers {
     /// Buffers for `n` joints.
-    ///
-    /// ```
-    /// // normally built inside `Workspace::new`; on its own it holds n x n LDLᵀ factors
-    /// let b = denoc::dynamics::forward::Buffers::new(3);
-    /// assert!(format!("{b:?}").contains("ldl: JointMatrix { n: 3,"));
-    /// ```
-    pub fn new(n: usize) -> Self {
+    pub(crate) fn new(n: usize) -> Self {
         Buffers {
             articulated: vec![ArticulatedInertia::zero(); n],
             bias: vec![Wrench::zero(); n],
@@ -307,13 +301,13 @@ fn articulated_body<'w>(robot: &Robot, ws: &'w mut Workspace, qd: &[f64], tau: &
 pub fn nonlinear_effects<'w>(robot: &Robot, ws: &'w mut Workspace, q: &[f64], qd: &[f64]) -> Result<&'w [f64]> {
     ws.set_q(robot, q)?;
     check_vector(robot, "qd", qd)?;
-    Ok(nonlinear_effects_at_positions(robot, ws, qd))
+    Ok(nonlinear_effects_from_workspace(robot, ws, qd))
 }
 
-fn nonlinear_effects_at_positions<'w>(robot: &Robot, ws: &'w mut Workspace, qd: &[f64]) -> &'w [f64] {
+fn nonlinear_effects_from_workspace<'w>(robot: &Robot, ws: &'w mut Workspace, qd: &[f64]) -> &'w [f64] {
     // moving the buffer out and back does not allocate (an empty Vec owns no memory)
     let zeros = std::mem::take(&mut ws.forward.zeros);
-    inverse_dynamics_at_positions(robot, ws, qd, &zeros, true);
+    inverse_dynamics_from_workspace(robot, ws, qd, &zeros, Gravity::Included);
     ws.forward.zeros = zeros;
     &ws.tau
 }
@@ -363,8 +357,8 @@ pub fn forward_dynamics_cholesky<'w>(
     check_vector(robot, "qd", qd)?;
     check_vector(robot, "tau", tau)?;
     let n = robot.dof();
-    nonlinear_effects_at_positions(robot, ws, qd);
-    gim_at_positions(robot, ws);
+    nonlinear_effects_from_workspace(robot, ws, qd);
+    gim_from_workspace(robot, ws);
     let b = &mut ws.forward;
     b.ldl.as_mut_slice().copy_from_slice(ws.gim.as_slice());
     linalg::ldl(b.ldl.as_mut_slice(), n, &mut b.scratch)?;

@@ -1,7 +1,7 @@
 //! Forward kinematics: the placement of every link frame.
 
-use super::workspace::{JointPosition, Workspace};
-use crate::spatial::{TwistPropagation, Vec3};
+use super::workspace::Workspace;
+use crate::spatial::{JointPosition, TwistPropagation, Vec3};
 use crate::{Result, Robot, Scalar};
 
 /// Update `ws.x` from `ws.position`: X_i = placement_i · motion_i(q_i).
@@ -24,6 +24,13 @@ pub(crate) fn update_joint_placements<S: Scalar>(robot: &Robot<S>, ws: &mut Work
     }
 }
 
+/// Whether some body's parent is not the body before it (a branched chain). The kernels then
+/// accumulate the children's terms in their buffers instead of carrying one in a local.
+#[inline]
+pub(crate) fn is_branched(parents: &[Option<usize>]) -> bool {
+    parents.iter().enumerate().any(|(i, p)| *p != i.checked_sub(1))
+}
+
 /// Placements of all link frames in the base frame at joint values `q`.
 ///
 /// ⁰X_i = ⁰X_{i−1} · X_i, with X_i the fixed placement followed by the joint motion.
@@ -41,23 +48,23 @@ pub(crate) fn update_joint_placements<S: Scalar>(robot: &Robot<S>, ws: &mut Work
 /// ```
 pub fn forward_kinematics<'w>(robot: &Robot, ws: &'w mut Workspace, q: &[f64]) -> Result<&'w [TwistPropagation]> {
     ws.set_q(robot, q)?;
-    Ok(forward_kinematics_at_positions(robot, ws))
+    Ok(forward_kinematics_from_workspace(robot, ws))
 }
 
 /// [`forward_kinematics`] at the positions already set in the workspace (any scalar).
 ///
 /// ```
-/// use denoc::{model, dynamics::{self, JointPosition, Workspace}, spatial::Vec3};
+/// use denoc::{model, dynamics::{self, Workspace}, spatial::{JointPosition, Vec3}};
 /// let robot = model::bundled("planar-2r").unwrap();
 /// let mut ws = Workspace::new(&robot);
 /// // shoulder at 0, elbow at 90°: link 2's x axis points along base y
 /// let (zero, quarter) = (JointPosition::Angle { cos: 1.0, sin: 0.0 }, JointPosition::Angle { cos: 0.0, sin: 1.0 });
 /// ws.set_positions(&robot, &[zero, quarter]).unwrap();
-/// let frames = dynamics::forward_kinematics_at_positions(&robot, &mut ws);
+/// let frames = dynamics::forward_kinematics_from_workspace(&robot, &mut ws);
 /// assert!((&frames[1].translation - &Vec3::new(1.0, 0.0, 0.0)).max_abs() < 1e-15);
 /// assert!((&frames[1].rotation.col(0) - &Vec3::new(0.0, 1.0, 0.0)).max_abs() < 1e-15);
 /// ```
-pub fn forward_kinematics_at_positions<'w, S: Scalar>(
+pub fn forward_kinematics_from_workspace<'w, S: Scalar>(
     robot: &Robot<S>,
     ws: &'w mut Workspace<S>,
 ) -> &'w [TwistPropagation<S>] {

@@ -2,16 +2,27 @@
 //! forward dynamics, gravity and the Coriolis matrix.
 //!
 //! Every kernel writes into the workspace and returns a reference to its result; after
-//! [`Workspace::new`] no kernel allocates. The division-free kernels (kinematics, GIM,
-//! inverse dynamics, gravity) are generic over [`crate::Scalar`] through their `_at`
-//! variants; forward dynamics and the Coriolis matrix are `f64`.
+//! [`Workspace::new`] no kernel allocates. Names say what a kernel reads:
+//!
+//! * `gim(robot, ws, q)` and the like take joint values q (`f64`);
+//! * `*_from_positions(robot, ws, positions, ...)` take the joint positions as
+//!   [`JointPosition`]s (cos/sin pairs or displacements) over any [`crate::Scalar`]: the
+//!   division-free kernels (kinematics, GIM, inverse dynamics, gravity) run this way on
+//!   symbolic scalars too;
+//! * `*_from_workspace(robot, ws, ...)` use the positions already in the workspace
+//!   (set by [`Workspace::set_positions`] or by an earlier call).
+//!
+//! Forward dynamics and the Coriolis matrix are `f64` only.
 //!
 //! Frames: all quantities of link i are expressed in its own frame, origin O_i on joint
-//! axis i, z along the axis (the compiled frame of [`crate::Robot`]). Joint i in code is
-//! joint i + 1 of the paper.
+//! axis i, z along the axis (the compiled frame of [`crate::Robot`]). Every kernel walks the
+//! chain through [`crate::Robot::parents`] (`parent(i) < i`: forward passes loop up, backward
+//! passes loop down). Joint i in code is joint i + 1 of the paper.
 
-pub mod coriolis;
-pub mod forward;
+#[cfg(test)]
+mod branched;
+mod coriolis;
+mod forward;
 mod gim;
 mod gravity;
 mod inverse;
@@ -22,9 +33,20 @@ mod workspace;
 
 pub use coriolis::coriolis;
 pub use forward::{forward_dynamics, forward_dynamics_cholesky, nonlinear_effects};
-pub use gim::{gim, gim_at};
-pub use gravity::{gravity, gravity_at};
-pub use inverse::{inverse_dynamics, inverse_dynamics_at};
-pub use kinematics::{forward_kinematics, forward_kinematics_at_positions, mass_centres};
+pub use gim::{gim, gim_from_positions};
+pub use gravity::{gravity, gravity_from_positions};
+pub use inverse::{inverse_dynamics, inverse_dynamics_from_positions, Gravity};
+pub use kinematics::{forward_kinematics, forward_kinematics_from_workspace, mass_centres};
 pub use matrix::{Gim, JointMatrix};
-pub use workspace::{check_vector, JointPosition, Workspace};
+pub use workspace::{check_vector, Workspace};
+
+// The names before issue 14, for the modules still being renamed (analysis/, symbolic/).
+// To delete once they use the names above.
+#[doc(hidden)]
+pub use crate::spatial::JointPosition;
+#[doc(hidden)]
+pub use gim::gim_from_positions as gim_at;
+#[doc(hidden)]
+pub use gravity::gravity_from_positions as gravity_at;
+#[doc(hidden)]
+pub use kinematics::forward_kinematics_from_workspace as forward_kinematics_at_positions;

@@ -1,24 +1,8 @@
 //! Per-call buffers of the kernels, built once from a robot (Pinocchio's Model/Data split).
 
 use super::{coriolis, forward, JointMatrix};
-use crate::spatial::{SpatialInertia, Twist, TwistPropagation, Vec3, Wrench};
+use crate::spatial::{JointPosition, SpatialInertia, Twist, TwistPropagation, Vec3, Wrench};
 use crate::{Robot, Scalar};
-
-/// The position of one joint as the kernels consume it: a revolute joint by the pair
-/// (cos θ, sin θ), a prismatic one by its displacement q. For `f64` these are numbers; for
-/// the symbolic scalar they are the atoms C_i, S_i and q_i.
-#[derive(Clone, Debug, PartialEq)]
-pub enum JointPosition<S> {
-    /// Revolute joint at angle θ.
-    Angle {
-        /// cos θ
-        cos: S,
-        /// sin θ
-        sin: S,
-    },
-    /// Prismatic joint at displacement q.
-    Displacement(S),
-}
 
 /// Every buffer the kernels write, sized for one robot. Building it allocates; calling a
 /// kernel with it does not.
@@ -55,7 +39,7 @@ impl<S: Scalar> Workspace<S> {
     /// Buffers for `robot`.
     ///
     /// ```
-    /// use denoc::dynamics::{JointPosition, Workspace};
+    /// use denoc::{dynamics::Workspace, spatial::JointPosition};
     /// let robot = denoc::model::bundled("stanford").unwrap();
     /// let ws = Workspace::new(&robot);
     /// // every joint starts at zero: revolute as (cos, sin) = (1, 0), prismatic as q = 0
@@ -99,7 +83,7 @@ impl<S: Scalar> Workspace<S> {
     /// The joint positions of the last kernel call.
     ///
     /// ```
-    /// use denoc::{model, dynamics::{self, JointPosition, Workspace}};
+    /// use denoc::{model, dynamics::{self, Workspace}, spatial::JointPosition};
     /// let robot = model::bundled("scara").unwrap();
     /// let mut ws = Workspace::new(&robot);
     /// dynamics::gim(&robot, &mut ws, &[0.0, 0.5, 0.1, -0.2]).unwrap();
@@ -115,13 +99,13 @@ impl<S: Scalar> Workspace<S> {
     /// [`crate::Error::DimensionMismatch`] on a wrong length.
     ///
     /// ```
-    /// use denoc::{model, dynamics::{self, JointPosition, Workspace}};
+    /// use denoc::{model, dynamics::{self, Workspace}, spatial::JointPosition};
     /// let robot = model::bundled("planar-2r").unwrap();
     /// let mut ws = Workspace::new(&robot);
     /// let quarter = JointPosition::Angle { cos: 0.0, sin: 1.0 };
     /// assert!(ws.set_positions(&robot, &[quarter.clone()]).is_err()); // one position for two joints
     /// ws.set_positions(&robot, &[quarter.clone(), quarter]).unwrap();
-    /// let frames = dynamics::forward_kinematics_at_positions(&robot, &mut ws);
+    /// let frames = dynamics::forward_kinematics_from_workspace(&robot, &mut ws);
     /// assert!((frames[1].translation.y - 1.0).abs() < 1e-15); // joint 2 straight up
     /// ```
     pub fn set_positions(&mut self, robot: &Robot<S>, position: &[JointPosition<S>]) -> crate::Result<()> {

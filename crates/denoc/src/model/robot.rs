@@ -319,12 +319,12 @@ impl<S: Scalar> Robot<S> {
     /// The same arm over another scalar type (every number mapped by `f`).
     ///
     /// ```
-    /// use denoc::{dynamics::{self, JointPosition, Workspace}, model, symbolic::{Atom, Poly}, Scalar};
+    /// use denoc::{dynamics::{self, Workspace}, spatial::JointPosition, model, symbolic::{Atom, Poly}, Scalar};
     /// let robot = model::bundled("planar-2r").unwrap();
     /// let sym = robot.map(|x| Poly::from_f64(*x)); // the same arm over the symbolic scalar
     /// let angle = |i| JointPosition::Angle { cos: Poly::atom(Atom::Cos(i)), sin: Poly::atom(Atom::Sin(i)) };
     /// let q = [angle(0), angle(1)];
-    /// let i11 = dynamics::gim_at(&sym, &mut Workspace::new(&sym), &q).unwrap().get(0, 0);
+    /// let i11 = dynamics::gim_from_positions(&sym, &mut Workspace::new(&sym), &q).unwrap().get(0, 0);
     /// // I11 depends on θ2 only (any other atom would give NaN); at θ2 = 0.3 it is the f64 value
     /// let at = |a: Atom| match a { Atom::Cos(1) => 0.3f64.cos(), Atom::Sin(1) => 0.3f64.sin(), _ => f64::NAN };
     /// let i11_f64 = dynamics::gim(&robot, &mut Workspace::new(&robot), &[1.0, 0.3]).unwrap().get(0, 0);
@@ -433,6 +433,17 @@ impl<S: Scalar> Robot<S> {
     #[inline(always)]
     pub fn parents(&self) -> &[Option<usize>] {
         &self.parents
+    }
+    /// The same bodies and joints with another parent array (each placement then relative to
+    /// the new parent's frame): the branched chains the kernels' tests run on. The loaders
+    /// build serial chains only.
+    #[cfg(test)]
+    pub(crate) fn with_parents(mut self, parents: Vec<Option<usize>>) -> Robot<S> {
+        assert!(
+            parents.len() == self.joints.len() && parents.iter().enumerate().all(|(i, p)| p.map_or(true, |p| p < i))
+        );
+        self.parents = parents;
+        self
     }
     /// Spatial inertia of each link about its own origin (Saha's M_i), in its own frame.
     ///

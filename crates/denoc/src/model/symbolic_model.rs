@@ -29,7 +29,7 @@
 //! use denoc::{dynamics::{self, Workspace}, model::SymbolicModel};
 //! let model = SymbolicModel::load("saha2006-fig3-symbolic", &Default::default()).unwrap();
 //! let mut ws = Workspace::new(&model.robot);
-//! let gim = dynamics::gim_at(&model.robot, &mut ws, &model.joint_atoms()).unwrap();
+//! let gim = dynamics::gim_from_positions(&model.robot, &mut ws, &model.joint_atoms()).unwrap();
 //! // i33 = I3zz + m3 (d3x² + d3y²): it depends on no joint
 //! assert!(gim.at(2, 2).depends_on_joints().is_empty());
 //! println!("i33 = {}", gim.at(2, 2).to_text(&model.names));
@@ -38,7 +38,7 @@
 use super::dh::{DhConvention, DhTable};
 use super::toml_format::{self, name_problem, DocLink, DocSymbol, Document, Form, FrameParams, Param};
 use super::{samples, Inertial, Joint, LoadOptions, Problem, Robot, Severity};
-use crate::dynamics::JointPosition;
+use crate::spatial::JointPosition;
 use crate::scalar::exact_cos_sin;
 use crate::spatial::{JointKind, Mat3, Sym3, TwistPropagation, Vec3};
 use crate::symbolic::{Atom, AtomNames, Poly};

@@ -9,7 +9,8 @@
 # comes from the wheel's libpinocchio_parsers.so. The wheel is built for the x86-64 baseline,
 # where Eigen aligns to 16 bytes: the EIGEN_MAX_*ALIGN_BYTES=16 flags keep that layout, so a
 # Model filled by the wheel's parser is freed by the same allocator it was made with. One
-# compile takes a few minutes and up to ~4 GB of memory.
+# compile takes a few minutes and up to ~4 GB of memory. (-Wno-maybe-uninitialized: GCC 12
+# warns inside its own AVX-512 intrinsics headers as Eigen inlines them.)
 set -euo pipefail
 HERE="$(cd "$(dirname "$0")" && pwd)"
 . "$HERE/env.sh"
@@ -30,6 +31,6 @@ LIBS=(-L"$PREFIX/lib" -Wl,-rpath,"$PREFIX/lib" -lpinocchio_parsers -lpinocchio_d
       -lboost_filesystem -lboost_serialization)
 COMPILER="$("$CXX" --version | head -1) ${FLAGS[*]:0:4}"
 mkdir -p "$OUT"
-"$CXX" "${FLAGS[@]}" -Wall -DBENCH_COMPILER="\"$COMPILER\"" "${INCLUDES[@]}" "$HERE/bench.cpp" \
+"$CXX" "${FLAGS[@]}" -Wall -Wno-maybe-uninitialized -DBENCH_COMPILER="\"$COMPILER\"" "${INCLUDES[@]}" "$HERE/bench.cpp" \
   -o "$OUT/bench" "${LIBS[@]}"
 echo "built $OUT/bench"

@@ -300,6 +300,7 @@ impl<S: Scalar> Robot<S> {
     /// assert_eq!(copy.spatial_inertias(), puma.spatial_inertias());
     /// assert!(copy.dh().is_none() && copy.warnings().is_empty());
     /// ```
+    // the eight parts of a Robot, each its own field; a struct of them would only rename them
     #[allow(clippy::too_many_arguments)]
     pub fn from_compiled(
         name: String,

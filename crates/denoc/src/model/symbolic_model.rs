@@ -38,9 +38,8 @@
 use super::dh::{DhConvention, DhTable};
 use super::toml_format::{self, name_problem, DocLink, DocSymbol, Document, Form, FrameParams, Param};
 use super::{samples, Inertial, Joint, LoadOptions, Problem, Robot, Severity};
-use crate::spatial::JointPosition;
 use crate::scalar::exact_cos_sin;
-use crate::spatial::{JointKind, Mat3, Sym3, TwistPropagation, Vec3};
+use crate::spatial::{JointKind, JointPosition, Mat3, Sym3, TwistPropagation, Vec3};
 use crate::symbolic::{Atom, AtomNames, Poly};
 use crate::{Error, Result, Scalar};
 use std::path::Path;

@@ -5,6 +5,7 @@
 
 mod force;
 mod inertia;
+mod joint_position;
 mod joint_rate;
 mod motion;
 mod transform;
@@ -12,6 +13,7 @@ mod vec3;
 
 pub use force::Wrench;
 pub use inertia::SpatialInertia;
+pub use joint_position::JointPosition;
 pub use joint_rate::{JointKind, JointRate};
 pub use motion::Twist;
 pub use transform::TwistPropagation;

@@ -734,11 +734,11 @@ fn unbuildable_added_bodies_are_refused() {
     // Material removed (not PSD).
     let minus =
         PseudoInertia::from_matrix(&(PseudoInertia::point_mass(1.0, &Vec3::new(0.1, 0.0, 0.0)).matrix() * -1.0));
-    assert!(matches!(realize(&minus), Err(Error::Unsupported(_))));
+    assert!(matches!(realize(&minus), Err(Error::NotPhysical { ref what, .. }) if what == "the added material"));
     // Inertia without mass.
     let massless = PseudoInertia::from_matrix(&Matrix4::from_diagonal(&Vector4::new(0.1, 0.0, 0.0, 0.0)));
     match realize(&massless) {
-        Err(Error::Unsupported(msg)) => assert!(msg.contains("no mass"), "{msg}"),
+        Err(Error::NotPhysical { reason, .. }) => assert!(reason.contains("no mass"), "{reason}"),
         other => panic!("expected an error, got {other:?}"),
     }
     // Nothing added: no masses.
@@ -766,7 +766,7 @@ fn bad_inputs_are_errors_naming_the_field() {
     p.links[0].name = "wrist".into();
     p.links[0].com_box = Some([[0.1, -0.1], [0.0, 0.0], [0.0, 0.0]]);
     match solve(&p, &SolverOptions::default()) {
-        Err(Error::Unsupported(msg)) => assert!(msg.contains("wrist") && msg.contains("com_box"), "{msg}"),
+        Err(Error::InvalidOption { what, .. }) => assert_eq!(what, "design options of link 1 ('wrist'), field com_box"),
         other => panic!("expected an error, got {other:?}"),
     }
 }

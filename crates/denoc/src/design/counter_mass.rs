@@ -84,7 +84,7 @@ impl CounterMasses {
 /// module documentation for the construction.
 ///
 /// # Errors
-/// [`Error::NonFinite`] for NaN or infinite entries; [`Error::Unsupported`] when ΔJ is not
+/// [`Error::NonFinite`] for NaN or infinite entries; [`Error::NotPhysical`] when ΔJ is not
 /// positive semidefinite (beyond [`REALIZE_RTOL`]: material would have to be removed) or has
 /// inertia but no mass.
 ///
@@ -108,21 +108,26 @@ pub fn realize(delta: &PseudoInertia) -> Result<CounterMasses> {
     }
     let lambda_min = delta.min_eigenvalue();
     if lambda_min < -REALIZE_RTOL * size {
-        return Err(Error::Unsupported(format!(
-            "the added material is not a physical body: its pseudo-inertia has eigenvalue {lambda_min:.3e} \
-             (relative {:.3e}); only a positive semidefinite change (material added, none removed) can be \
-             built as counter-masses",
-            lambda_min / size
-        )));
+        return Err(Error::NotPhysical {
+            what: "the added material".into(),
+            reason: format!(
+                "its pseudo-inertia has eigenvalue {lambda_min:.3e} (relative {:.3e}); only a positive \
+                 semidefinite change (material added, none removed) can be built as counter-masses",
+                lambda_min / size
+            ),
+        });
     }
     let m = delta.mass();
     if m <= REALIZE_RTOL * size {
-        return Err(Error::Unsupported(format!(
-            "the added material has inertia (second moment {:.3e} kg·m²) but no mass ({m:.3e} kg): it is the \
-             limit of ever lighter masses ever farther apart and cannot be built; bound the counter-masses' \
-             reach in the design",
-            delta.second_moment().trace()
-        )));
+        return Err(Error::NotPhysical {
+            what: "the added material".into(),
+            reason: format!(
+                "it has inertia (second moment {:.3e} kg·m²) but no mass ({m:.3e} kg): it is the limit of ever \
+                 lighter masses ever farther apart and cannot be built; bound the counter-masses' reach in the \
+                 design",
+                delta.second_moment().trace()
+            ),
+        });
     }
     let h = delta.first_moment();
     let centre = h.scale(&(1.0 / m));

@@ -1,6 +1,8 @@
-//! `design::simplify` end to end: Fig. 3 (paper-notes §4) and planar 2R.
+//! `design::simplify` end to end: Fig. 3 (conditions in docs/theory.md) and planar 2R.
 
-use denoc::design::{simplify, verify, DesignMode, SimplifyReport, SimplifyRequest, SimplifyTarget, Udu};
+use denoc::design::{
+    simplify, verify, Alternative, DesignMode, Outcome, Reason, SimplifyReport, SimplifyRequest, SimplifyTarget, Udu,
+};
 use denoc::dynamics::{self, Workspace};
 use denoc::model::{self, toml_format, urdf};
 use nalgebra::DMatrix;
@@ -9,7 +11,7 @@ use nalgebra::DMatrix;
 const VARIATION: f64 = 1e-9;
 /// Off-diagonal over diagonal of a decoupled inertia.
 const DECOUPLED: f64 = 1e-9;
-/// Conditions of paper-notes §4 on the redesigned parameters, relative to the link's scale.
+/// The Fig. 3 arm's conditions (docs/theory.md) on the redesigned parameters, relative to the link's scale.
 const CONDITION: f64 = 1e-9;
 
 fn run(name: &str, target: SimplifyTarget) -> SimplifyReport {
@@ -24,12 +26,13 @@ fn gim_at(robot: &denoc::Robot, q: &[f64]) -> DMatrix<f64> {
 #[test]
 fn fig3_constant_is_feasible_with_the_corrected_conditions() {
     let r = run("saha2006-fig3", SimplifyTarget::CONSTANT);
-    assert!(r.feasible, "{:?} {:?}", r.reason, r.solver_log);
-    assert_eq!(r.mode, Some(DesignMode::GainOnly));
-    let v = r.verification.as_ref().unwrap();
+    assert!(r.is_feasible(), "{:?} {:?}", r.reason(), r.solver_log);
+    let d = r.design().unwrap();
+    assert_eq!(d.mode, DesignMode::GainOnly);
+    let v = &d.verification;
     assert!(v.samples >= 1000 && v.max_variation <= VARIATION && v.max_coriolis <= VARIATION, "{v:?}");
     assert!(v.problems.is_empty());
-    let new = r.robot.as_ref().unwrap();
+    let new = &d.robot;
     // 1. the mass centre of link 3 on joint axis 3 (compiled frame 3: z along the axis)
     let l3 = &new.links()[2].inertial;
     let size = 0.4;
@@ -47,36 +50,38 @@ fn fig3_constant_is_feasible_with_the_corrected_conditions() {
         assert!(m[(1, 0)].abs() < VARIATION * m.abs().max() && m[(2, 0)].abs() < VARIATION * m.abs().max());
     }
     // counter-masses only: every link at least as heavy, the added material realized
-    assert!(r.added_mass > 0.0);
-    for c in &r.changes {
+    assert!(d.added_mass > 0.0);
+    for c in &d.changes {
         assert!(c.mass[1] >= c.mass[0] - 1e-12);
     }
-    assert!(r.changes[2].counter_masses.as_ref().is_some_and(|c| !c.points.is_empty()));
+    assert!(d.changes[2].counter_masses.as_ref().is_some_and(|c| !c.points.is_empty()));
     // U D Uᵀ of the constant GIM reproduces it
-    let (gim, f) = (r.gim.as_ref().unwrap(), r.factors.as_ref().unwrap());
+    let (gim, f) = (&d.gim, d.factors.as_ref().unwrap());
     assert!((f.product() - gim).abs().max() < 1e-12 * gim.abs().max());
     // motor inertia: before varies (mean), after constant; joint 3's changed
-    assert_eq!(r.motor_inertia.len(), 3);
-    assert!((r.motor_inertia[2][1] - i3zz).abs() < VARIATION * i3zz);
+    assert_eq!(d.motor_inertia.len(), 3);
+    assert!((d.motor_inertia[2][1] - i3zz).abs() < VARIATION * i3zz);
 }
 
 #[test]
 fn fig3_decoupled_is_infeasible_with_the_absolute_angle_alternative() {
     let r = run("saha2006-fig3", SimplifyTarget::DECOUPLED);
-    assert!(!r.feasible && r.robot.is_none());
+    assert!(!r.is_feasible() && r.robot().is_none());
     assert_eq!(r.parallel_axes, vec![(1, 2)]);
-    let reason = r.reason.as_ref().unwrap();
+    assert_eq!(r.reasons()[0], Reason::ParallelAxes { joints: (1, 2), links: (2, 2) });
+    let reason = r.reason().unwrap();
     assert!(reason.contains("joints 2 and 3 have parallel axes"), "{reason}");
     assert!(reason.contains("link 3"), "{reason}");
-    let alt = &r.alternatives[0];
-    assert_eq!(alt.coordinates, vec!["φ3 = θ2 + θ3".to_string()]);
-    assert!(alt.meaning[0].contains("absolute angle θ2+θ3"), "{:?}", alt.meaning);
-    assert!(alt.max_off_diagonal.unwrap() <= DECOUPLED);
+    let alt = &r.alternatives()[0];
+    assert!(matches!(alt, Alternative::CoordinateChange { .. }), "{alt:?}");
+    assert_eq!(alt.coordinates(), ["φ3 = θ2 + θ3".to_string()]);
+    assert!(alt.meaning()[0].contains("absolute angle θ2+θ3"), "{:?}", alt.meaning());
+    assert!(alt.max_off_diagonal().unwrap() <= DECOUPLED);
     // independently: the factors' U has U23 = 1 (i32 = i33) and diagonalizes the constant GIM
-    let f = alt.factors.as_ref().unwrap();
+    let f = alt.factors().unwrap();
     assert!((f.u[(1, 2)] - 1.0).abs() < 1e-9 && f.u[(0, 1)].abs() < 1e-9 && f.u[(0, 2)].abs() < 1e-9);
     let uinv = f.u.clone().try_inverse().unwrap();
-    let t = &uinv * alt.gim.as_ref().unwrap() * uinv.transpose();
+    let t = &uinv * alt.gim().unwrap() * uinv.transpose();
     for i in 0..3 {
         for j in 0..3 {
             if i != j {
@@ -89,27 +94,27 @@ fn fig3_decoupled_is_infeasible_with_the_absolute_angle_alternative() {
 #[test]
 fn planar_2r_constant_feasible_decoupled_not() {
     let r = run("planar-2r", SimplifyTarget::CONSTANT);
-    assert!(r.feasible);
-    let new = r.robot.as_ref().unwrap();
-    let c = &new.links()[1].inertial.com;
+    let design = r.design().unwrap();
+    let c = &design.robot.links()[1].inertial.com;
     assert!(c.x.abs() < 1e-9 && c.y.abs() < 1e-9, "{c:?}");
-    assert!(r.verification.as_ref().unwrap().max_variation <= VARIATION);
+    assert!(design.verification.max_variation <= VARIATION);
     // the motor of joint 1 sees a larger constant inertia than the original's mean
-    assert!(r.motor_inertia[0][1] > 0.0 && r.motor_inertia[1][1] > r.motor_inertia[1][0]);
+    let motor = &design.motor_inertia;
+    assert!(motor[0][1] > 0.0 && motor[1][1] > motor[1][0]);
 
     let d = run("planar-2r", SimplifyTarget::DECOUPLED);
-    assert!(!d.feasible);
+    assert!(!d.is_feasible());
     assert_eq!(d.parallel_axes, vec![(0, 1)]);
-    assert!(d.reason.as_ref().unwrap().contains("joints 1 and 2 have parallel axes"));
-    assert_eq!(d.alternatives[0].coordinates, vec!["φ2 = θ1 + θ2".to_string()]);
-    assert!(d.alternatives[0].max_off_diagonal.unwrap() <= DECOUPLED);
+    assert!(d.reason().unwrap().contains("joints 1 and 2 have parallel axes"));
+    assert_eq!(d.alternatives()[0].coordinates(), ["φ2 = θ1 + θ2".to_string()]);
+    assert!(d.alternatives()[0].max_off_diagonal().unwrap() <= DECOUPLED);
 }
 
 #[test]
 fn written_models_reload_with_the_same_gim() {
     let r = run("saha2006-fig3", SimplifyTarget::CONSTANT);
-    let new = r.robot.unwrap();
-    let gim = r.gim.unwrap();
+    let Outcome::Feasible { design } = r.outcome else { panic!("infeasible: {:?}", r.reason()) };
+    let (new, gim) = (design.robot, design.gim);
     let toml = toml_format::parse_str(&toml_format::to_string(&new), "fig3-simple.toml").unwrap();
     let from_toml = denoc::Robot::new(toml).unwrap();
     let urdf = urdf::parse_str(&urdf::to_string(&new), "fig3-simple.urdf", None).unwrap();
@@ -145,8 +150,13 @@ fn udu_factors_a_known_matrix() {
 #[test]
 fn puma560_constant_is_infeasible_naming_the_wrist_links() {
     let r = run("puma560", SimplifyTarget::CONSTANT);
-    assert!(!r.feasible && r.robot.is_none());
-    assert_eq!(r.forced_degenerate, vec![3, 4, 5], "{:?}", r.solver_log);
-    let reason = r.reason.unwrap();
+    assert!(!r.is_feasible() && r.robot().is_none());
+    assert_eq!(r.forced_degenerate(), [3, 4, 5], "{:?}", r.solver_log);
+    assert!(
+        matches!(&r.reasons()[0], Reason::ForcedDegenerate { links, .. } if links.iter().map(|l| l.link).eq([3, 4, 5])),
+        "{:?}",
+        r.reasons()
+    );
+    let reason = r.reason().unwrap();
     assert!(reason.contains("link 4") && reason.contains("link 5") && reason.contains("link 6"), "{reason}");
 }

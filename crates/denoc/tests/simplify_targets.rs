@@ -5,10 +5,15 @@
 mod common;
 
 use common::{general_link2, spatial_2r};
-use denoc::design::{simplify, GimTarget, LinkRule, Lump, SimplifyReport, SimplifyRequest, SimplifyTarget};
+use denoc::design::simplify::MAX_SAMPLES;
+use denoc::design::{
+    simplify, Alternative, GimTarget, LinkRule, Lump, LumpedResult, Reason, SimplifyReport, SimplifyRequest,
+    SimplifyTarget,
+};
 use denoc::dynamics::{self, Workspace};
 use denoc::model;
 use denoc::spatial::JointKind;
+use denoc::Error;
 use denoc::Robot;
 use nalgebra::DMatrix;
 use rand::{Rng, SeedableRng};
@@ -42,10 +47,10 @@ fn max_gravity(robot: &Robot, configs: &[Vec<f64>]) -> f64 {
 }
 
 fn feasible(r: &SimplifyReport) -> &Robot {
-    assert!(r.feasible, "{} infeasible: {:?}\n{:?}", r.target, r.reason, r.solver_log);
-    let v = r.verification.as_ref().unwrap();
+    let d = r.design().unwrap_or_else(|| panic!("{} infeasible: {:?}\n{:?}", r.target, r.reason(), r.solver_log));
+    let v = &d.verification;
     assert!(v.passed && v.samples >= 1000 && v.max_variation <= TOL && v.exact_variation <= TOL, "{v:?}");
-    r.robot.as_ref().unwrap()
+    &d.robot
 }
 
 #[test]
@@ -62,7 +67,7 @@ fn spatial_2r_decoupled_is_feasible() {
     }
     // the original was neither
     assert!(variation(&robot, &[0, 1], &configs) > 1e-2);
-    let f = r.factors.as_ref().unwrap();
+    let f = r.design().unwrap().factors.as_ref().unwrap();
     assert!(f.u[(0, 1)].abs() <= TOL, "U of a diagonal GIM is the identity: {}", f.u);
 }
 
@@ -77,7 +82,7 @@ fn puma560_joints_1_to_3_with_the_wrist_lumped_are_feasible() {
     let r = simplify(&robot, &request).unwrap();
     let new = feasible(&r);
     assert_eq!(new.dof(), 6, "the full arm is returned");
-    assert_eq!(r.gim.as_ref().unwrap().nrows(), 3);
+    assert_eq!(r.design().unwrap().gim.nrows(), 3);
     // the wrist links are untouched
     for k in 3..6 {
         assert_eq!(new.links()[k].inertial, robot.links()[k].inertial, "link {}", k + 1);
@@ -96,10 +101,12 @@ fn puma560_joints_1_to_3_with_the_wrist_lumped_are_feasible() {
 fn puma560_constant_offers_the_lumped_wrist_as_verified_alternative() {
     let robot = model::bundled("puma560").unwrap();
     let r = simplify(&robot, &SimplifyRequest::new(SimplifyTarget::CONSTANT)).unwrap();
-    assert!(!r.feasible);
-    let alt = r.alternatives.iter().find(|a| a.options.as_deref().is_some_and(|o| o.contains("--lump 4-6"))).unwrap();
-    assert!(alt.verified && alt.max_variation.unwrap() <= TOL, "{alt:?}");
-    assert_eq!(alt.gim.as_ref().unwrap().nrows(), 3);
+    assert!(!r.is_feasible());
+    let lump = Lump { keep: 3, at: vec![0.0; 3] };
+    let alt = r.alternatives().iter().find(|a| a.request().is_some_and(|q| q.lump.as_ref() == Some(&lump))).unwrap();
+    assert!(matches!(alt, Alternative::Lumped { result: LumpedResult::Feasible { .. }, .. }), "{alt:?}");
+    assert!(alt.verified() && alt.max_variation().unwrap() <= TOL, "{alt:?}");
+    assert_eq!(alt.gim().unwrap().nrows(), 3);
 }
 
 #[test]
@@ -118,15 +125,15 @@ fn fig3_balanced_and_constant_balanced() {
     let new = feasible(&r);
     assert!(max_gravity(new, &configs) <= TOL * 9.81 * new.total_mass());
     assert!(variation(new, &[0, 1, 2], &configs) <= TOL);
-    assert!(r.verification.as_ref().unwrap().exact_gravity <= TOL);
+    assert!(r.design().unwrap().verification.exact_gravity <= TOL);
     assert_eq!(new.name(), "saha2006-fig3-constant-balanced");
 }
 
 fn feasible_balanced(r: &SimplifyReport) -> &Robot {
-    assert!(r.feasible, "{} infeasible: {:?}\n{:?}", r.target, r.reason, r.solver_log);
-    let v = r.verification.as_ref().unwrap();
+    let d = r.design().unwrap_or_else(|| panic!("{} infeasible: {:?}\n{:?}", r.target, r.reason(), r.solver_log));
+    let v = &d.verification;
     assert!(v.passed && v.max_gravity <= TOL && v.exact_gravity <= TOL, "{v:?}");
-    r.robot.as_ref().unwrap()
+    &d.robot
 }
 
 #[test]
@@ -135,8 +142,9 @@ fn a_prismatic_joint_along_gravity_cannot_be_balanced() {
     let has_vertical_prismatic = robot.joints().iter().any(|j| j.kind == JointKind::Prismatic);
     assert!(has_vertical_prismatic);
     let r = simplify(&robot, &SimplifyRequest::new(SimplifyTarget::BALANCED)).unwrap();
-    assert!(!r.feasible);
-    let reason = r.reason.unwrap();
+    assert!(!r.is_feasible());
+    assert!(r.reasons().iter().any(|x| matches!(x, Reason::UnbalanceablePrismatic { .. })), "{:?}", r.reasons());
+    let reason = r.reason().unwrap();
     assert!(reason.contains("is prismatic and its axis is not always perpendicular to gravity"), "{reason}");
 }
 
@@ -151,7 +159,8 @@ fn partial_target_on_chosen_joints() {
     assert!(variation(new, &[1, 2], &configs) <= TOL);
     // the block target asks less than the whole: the added mass is not larger
     let whole = simplify(&robot, &SimplifyRequest::new(SimplifyTarget::CONSTANT)).unwrap();
-    assert!(r.added_mass <= whole.added_mass + 1e-9, "{} vs {}", r.added_mass, whole.added_mass);
+    let (part, all) = (r.design().unwrap().added_mass, whole.design().unwrap().added_mass);
+    assert!(part <= all + 1e-9, "{part} vs {all}");
 }
 
 #[test]
@@ -171,12 +180,13 @@ fn link_rules_hold_what_they_say() {
     rule.mass = false;
     let request = SimplifyRequest { links: vec![rule], ..SimplifyRequest::new(SimplifyTarget::CONSTANT) };
     let r = simplify(&robot, &request).unwrap();
-    assert!(!r.feasible);
-    let alt = r.alternatives.iter().find(|a| a.options.as_deref().is_some_and(|o| o.ends_with("--free"))).unwrap();
-    assert!(alt.verified && alt.max_variation.unwrap() <= TOL, "{alt:?}");
+    assert!(!r.is_feasible());
+    let alt = r.alternatives().iter().find(|a| matches!(a, Alternative::FreeMode { .. })).unwrap();
+    assert!(alt.request().unwrap().allow_free, "{alt:?}");
+    assert!(alt.verified() && alt.max_variation().unwrap() <= TOL, "{alt:?}");
     let r = simplify(&robot, &SimplifyRequest { allow_free: true, ..request }).unwrap();
     let new = feasible(&r);
-    assert_eq!(r.mode, Some(denoc::design::DesignMode::Free));
+    assert_eq!(r.design().unwrap().mode, denoc::design::DesignMode::Free);
     assert!((new.links()[2].inertial.mass - robot.links()[2].inertial.mass).abs() <= 1e-12);
 
     // a mass-centre box that excludes axis 3 for link 3 makes the target infeasible
@@ -184,8 +194,8 @@ fn link_rules_hold_what_they_say() {
     rule.com_box = Some([[0.05, 0.5], [-0.5, 0.5], [-0.5, 0.5]]);
     let request = SimplifyRequest { links: vec![rule], ..SimplifyRequest::new(SimplifyTarget::CONSTANT) };
     let r = simplify(&robot, &request).unwrap();
-    assert!(!r.feasible, "{:?}", r.changes);
-    assert!(r.reason.unwrap().contains("link 3"));
+    assert!(!r.is_feasible());
+    assert!(r.reason().unwrap().contains("link 3"));
 
     // mass centre and inertia about it held, mass free: h = m c₀, I_O − m S(c₀) = I_C₀ on link 2
     let mut rule = LinkRule::new(1);
@@ -194,17 +204,18 @@ fn link_rules_hold_what_they_say() {
     let request = SimplifyRequest { links: vec![rule], ..SimplifyRequest::new(SimplifyTarget::CONSTANT) };
     let r = simplify(&robot, &SimplifyRequest { allow_free: true, ..request }).unwrap();
     // infeasible even with the free mode: links 2 and 3 together must become axisymmetric
-    // about axis 2 (paper-notes §4, condition 3), which needs link 2's own inertia changed
-    assert!(!r.feasible, "{:?}", r.changes);
-    let reason = r.reason.unwrap();
+    // about axis 2 (the third condition of the Fig. 3 arm, docs/theory.md), which needs link
+    // 2's own inertia changed
+    assert!(!r.is_feasible());
+    let reason = r.reason().unwrap();
     assert!(reason.contains("link 2") && reason.contains("degenerate"), "{reason}");
 
     // inconsistent: inertia held while the mass centre moves
     let mut rule = LinkRule::new(1);
     rule.inertia = false;
     let request = SimplifyRequest { links: vec![rule], ..SimplifyRequest::new(SimplifyTarget::CONSTANT) };
-    let err = simplify(&robot, &request).unwrap_err().to_string();
-    assert!(err.contains("link 2") && err.contains("not a linear"), "{err}");
+    let err = simplify(&robot, &request).unwrap_err();
+    assert!(matches!(err, Error::Conflict { ref what, .. } if what.contains("link 2")), "{err}");
 }
 
 #[test]
@@ -215,19 +226,43 @@ fn bad_requests_are_refused() {
         f(&mut r);
         simplify(&robot, &r)
     };
-    assert!(with(&|r| r.joints = Some(vec![5])).is_err());
-    assert!(with(&|r| r.joints = Some(vec![])).is_err());
+    assert!(matches!(
+        with(&|r| r.joints = Some(vec![5])),
+        Err(Error::OutOfRange { what: "joint", index: 6, count: 2, .. })
+    ));
+    assert!(
+        matches!(with(&|r| r.joints = Some(vec![])), Err(Error::InvalidOption { ref what, .. }) if what == "targeted joints")
+    );
     assert!(with(&|r| r.lump = Some(Lump { keep: 2, at: vec![] })).is_err());
     assert!(with(&|r| r.lump = Some(Lump { keep: 1, at: vec![f64::NAN] })).is_err());
-    assert!(with(&|r| r.links = vec![LinkRule::new(7)]).is_err());
-    assert!(with(&|r| {
+    assert!(matches!(
+        with(&|r| r.links = vec![LinkRule::new(7)]),
+        Err(Error::OutOfRange { what: "link", index: 8, count: 2, .. })
+    ));
+    let weight = with(&|r| {
         let mut rule = LinkRule::new(0);
         rule.weight = Some(-1.0);
         r.links = vec![rule];
-    })
-    .is_err());
-    assert!(SimplifyTarget::parse("constant,decoupled").is_err());
-    assert!(SimplifyTarget::parse("").is_err());
+    });
+    assert!(
+        matches!(weight, Err(Error::InvalidOption { ref what, ref value, .. }) if what.ends_with("field weight") && value == "-1")
+    );
+    for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        let e = with(&|r| r.reach_factor = bad);
+        assert!(matches!(e, Err(Error::InvalidOption { ref what, .. }) if what == "reach factor"), "{bad}: {e:?}");
+    }
+    assert!(
+        matches!(with(&|r| r.samples = 0), Err(Error::InvalidOption { ref what, .. }) if what == "verification samples")
+    );
+    let many = MAX_SAMPLES + 1;
+    assert!(matches!(
+        with(&|r| r.samples = many),
+        Err(Error::TooLarge { size, limit, .. }) if size == many as u64 && limit == MAX_SAMPLES as u64
+    ));
+    assert!(matches!(SimplifyTarget::parse("constant,decoupled"), Err(Error::Conflict { .. })));
+    assert!(
+        matches!(SimplifyTarget::parse(""), Err(Error::InvalidOption { ref what, .. }) if what == "simplify target")
+    );
     assert_eq!(SimplifyTarget::parse("decoupled+balanced").unwrap().to_string(), "decoupled+balanced");
 }
 
@@ -264,26 +299,29 @@ fn partial_target_on_chosen_elements() {
     }
     // joints and elements together are refused
     let both = SimplifyRequest { joints: Some(vec![0]), ..request };
-    assert!(simplify(&puma, &both).is_err());
+    assert!(matches!(simplify(&puma, &both), Err(Error::Conflict { ref what, .. }) if what == "partial target"));
 }
 
 #[test]
 fn puma560_reason_names_the_elements_that_stay_varying() {
     let robot = model::bundled("puma560").unwrap();
     let r = simplify(&robot, &SimplifyRequest::new(SimplifyTarget::CONSTANT)).unwrap();
-    let reason = r.reason.unwrap();
+    let reason = r.reason().unwrap();
     assert!(reason.contains("the elements that stay varying at the nearest realizable design: i"), "{reason}");
-    let nearest = r.alternatives.iter().find(|a| !a.varying_elements.is_empty()).unwrap();
+    let nearest = r.alternatives().iter().find(|a| !a.varying_elements().is_empty()).unwrap();
+    assert!(matches!(nearest, Alternative::Nearest { .. }), "{nearest:?}");
+    let Some(Reason::StillVarying { elements }) = r.reasons().last() else { panic!("{:?}", r.reasons()) };
+    assert!(elements.iter().eq(nearest.varying_elements().iter().map(|(e, _)| e)));
     // largest first, and every listed element is one that varies on the original arm (its
     // exact-coefficient bound there is not zero)
-    assert!(nearest.varying_elements.windows(2).all(|w| w[0].1 >= w[1].1));
+    assert!(nearest.varying_elements().windows(2).all(|w| w[0].1 >= w[1].1));
     let original = denoc::analysis::exact_bounds(&robot).unwrap();
     let scale = original.gim_mean.amax();
-    for &((r, c), _) in &nearest.varying_elements {
+    for &((r, c), _) in nearest.varying_elements() {
         assert!(original.gim_variation[(r, c)] > 1e-6 * scale, "i{}{}", r + 1, c + 1);
     }
     // i66 (link 6 about its own axis) is constant on every arm: never listed
-    assert!(!nearest.varying_elements.iter().any(|&(e, _)| e == (5, 5)));
+    assert!(!nearest.varying_elements().iter().any(|&(e, _)| e == (5, 5)));
 }
 
 #[test]
@@ -306,7 +344,7 @@ fn scara_constant_with_counter_masses() {
     let robot = model::bundled("scara").unwrap();
     let r = simplify(&robot, &SimplifyRequest::new(SimplifyTarget::CONSTANT)).unwrap();
     let new = feasible(&r);
-    assert_eq!(r.mode, Some(denoc::design::DesignMode::GainOnly));
+    assert_eq!(r.design().unwrap().mode, denoc::design::DesignMode::GainOnly);
     let configs = random_configs(4, 300, 41);
     assert!(variation(new, &[0, 1, 2, 3], &configs) <= TOL);
     for (a, b) in new.links().iter().zip(robot.links()) {

@@ -28,6 +28,7 @@ use super::pseudo_inertia::symmetric_eigen;
 use super::pseudo_inertia::PseudoInertia;
 use crate::spatial::Vec3;
 use crate::{Error, Result};
+use serde::Serialize;
 
 /// Relative size (of ‖ΔJ‖_F) below which a part of ΔJ counts as rounding: a negative
 /// eigenvalue that small is accepted (a solver's output meets `ΔJ ⪰ 0` only to its
@@ -36,33 +37,37 @@ use crate::{Error, Result};
 pub const REALIZE_RTOL: f64 = 1e-9;
 
 /// A point mass in the link frame.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PointMass {
     /// Mass (kg), positive.
     pub mass: f64,
     /// Position in the link frame (m).
+    #[serde(serialize_with = "super::serialize::vec3")]
     pub position: Vec3,
 }
 
 /// A uniform thin bar in the link frame (negligible cross-section).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ThinBar {
     /// Mass (kg), positive.
     pub mass: f64,
     /// Centre of the bar, link frame (m).
+    #[serde(serialize_with = "super::serialize::vec3")]
     pub centre: Vec3,
     /// Unit direction of the bar, link frame.
+    #[serde(serialize_with = "super::serialize::vec3")]
     pub direction: Vec3,
     /// Length (m).
     pub length: f64,
 }
 
 /// The added material of one link as buildable counter-masses.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct CounterMasses {
     /// Total added mass (kg).
     pub mass: f64,
     /// Mass centre of the added material, link frame (m).
+    #[serde(serialize_with = "super::serialize::vec3")]
     pub centre: Vec3,
     /// The point masses (1, 2, 4 or 6 of them; none when nothing is added).
     pub points: Vec<PointMass>,

@@ -32,6 +32,7 @@
 
 pub mod counter_mass;
 pub mod pseudo_inertia;
+mod serialize;
 pub mod simplify;
 pub mod solver;
 
@@ -40,8 +41,8 @@ pub use pseudo_inertia::{
     parameters_of, project_psd, spatial_of, symmetric_eigen, LinkParameters, PseudoInertia, PARAMETER_NAMES,
 };
 pub use simplify::{
-    simplify, verify, Alternative, DesignMode, GimTarget, LinkChange, LinkRule, Lump, SimplifyReport, SimplifyRequest,
-    SimplifyTarget, Udu, Verification,
+    simplify, verify, Alternative, AlternativeRequest, DesignMode, GimTarget, LinkChange, LinkRule, Lump, LumpedResult,
+    NamedLink, Outcome, Reason, Redesign, SimplifyReport, SimplifyRequest, SimplifyTarget, Udu, Verification,
 };
 pub use solver::{
     solve, ComEllipsoid, Constraint, DesignProblem, LinkOptions, LinkReport, LinkScale, Margin, Residual, Solution,

@@ -1,0 +1,381 @@
+//! The result of [`super::simplify`]: a [`SimplifyReport`] whose [`Outcome`] is a verified
+//! [`Redesign`] or the [`Reason`]s and [`Alternative`]s of an infeasible target, and its JSON.
+
+use super::alternatives::Alternative;
+use super::reasons::{joined, Reason};
+use super::request::{Lump, SimplifyTarget};
+use super::verify::Verification;
+use crate::design::serialize::{one_based, optional_rows, rows, slice, sym3, vec3};
+use crate::design::{realize, CounterMasses, PseudoInertia};
+use crate::spatial::{Sym3, Vec3};
+use crate::{Error, Result, Robot};
+use nalgebra::{DMatrix, DVector};
+use serde::{Serialize, Serializer};
+use std::fmt;
+
+/// Which freedoms produced the design.
+/// Serialized as `"gain_only"` or `"free"`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DesignMode {
+    /// Material only added, as counter-masses within the reach bound.
+    GainOnly,
+    /// Mass, mass centres and inertias moved within the link rules (nearest realizable change).
+    Free,
+}
+
+impl fmt::Display for DesignMode {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            DesignMode::GainOnly => "counter-masses only (material added, none removed)",
+            DesignMode::Free => "free (mass centres and inertias moved, nearest change)",
+        })
+    }
+}
+
+/// The unit upper-triangular factorization `M = U D Uᵀ` of a symmetric positive definite
+/// matrix (Saha 1997). Serialized as `{u: rows, d}`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Udu {
+    /// Unit upper-triangular U.
+    #[serde(serialize_with = "rows")]
+    pub u: DMatrix<f64>,
+    /// The diagonal of D (all positive).
+    #[serde(serialize_with = "slice")]
+    pub d: DVector<f64>,
+}
+
+impl Udu {
+    /// Factor `m` from the last row up: `D_j = M_jj − Σ_{k>j} U_jk² D_k`,
+    /// `U_ij = (M_ij − Σ_{k>j} U_ik U_jk D_k) / D_j` for i < j.
+    ///
+    /// # Errors
+    /// [`Error::DimensionMismatch`] for a non-square matrix, [`Error::SingularInertia`] when
+    /// a pivot is not positive (the matrix is not positive definite).
+    ///
+    /// ```
+    /// use denoc::design::Udu;
+    /// use nalgebra::DMatrix;
+    /// let m = DMatrix::from_row_slice(2, 2, &[3.0, 1.0, 1.0, 1.0]);
+    /// let f = Udu::factor(&m).unwrap();
+    /// assert_eq!(f.u[(0, 1)], 1.0);
+    /// assert!((f.d[0] - 2.0).abs() < 1e-15 && f.d[1] == 1.0);
+    /// assert!((f.product() - m).norm() < 1e-14);
+    /// ```
+    pub fn factor(m: &DMatrix<f64>) -> Result<Udu> {
+        let n = m.nrows();
+        if m.ncols() != n {
+            return Err(Error::DimensionMismatch {
+                what: "matrix to factor (square)".into(),
+                expected: n,
+                found: m.ncols(),
+            });
+        }
+        let mut u = DMatrix::identity(n, n);
+        let mut d = DVector::zeros(n);
+        for j in (0..n).rev() {
+            let dj = m[(j, j)] - ((j + 1)..n).map(|k| u[(j, k)] * u[(j, k)] * d[k]).sum::<f64>();
+            if dj.is_nan() || dj <= 0.0 {
+                return Err(Error::SingularInertia { joint: j + 1, pivot: j, value: dj });
+            }
+            d[j] = dj;
+            for i in 0..j {
+                u[(i, j)] = (m[(i, j)] - ((j + 1)..n).map(|k| u[(i, k)] * u[(j, k)] * d[k]).sum::<f64>()) / dj;
+            }
+        }
+        Ok(Udu { u, d })
+    }
+    /// `U D Uᵀ`.
+    pub fn product(&self) -> DMatrix<f64> {
+        &self.u * DMatrix::from_diagonal(&self.d) * self.u.transpose()
+    }
+}
+
+/// What changed on one link.
+/// Serialized as `{link (1-based), name, mass_before, mass_after, com_before, com_after,
+/// inertia_before, inertia_after, counter_masses}`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LinkChange {
+    /// 0-based link index.
+    pub link: usize,
+    /// Link name.
+    pub name: String,
+    /// Mass before and after (kg).
+    pub mass: [f64; 2],
+    /// Mass centre before and after (m, compiled link frame: origin on joint axis, z along it).
+    pub com: [Vec3; 2],
+    /// Inertia about the mass centre before and after (kg·m², compiled link frame).
+    pub inertia: [Sym3; 2],
+    /// The added material as counter-masses (gain-only designs; `None` when nothing was
+    /// added or material was also moved).
+    pub counter_masses: Option<CounterMasses>,
+}
+
+impl Serialize for LinkChange {
+    fn serialize<S: Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        #[derive(Serialize)]
+        struct Shown<'a> {
+            #[serde(serialize_with = "one_based")]
+            link: usize,
+            name: &'a str,
+            mass_before: f64,
+            mass_after: f64,
+            #[serde(serialize_with = "vec3")]
+            com_before: &'a Vec3,
+            #[serde(serialize_with = "vec3")]
+            com_after: &'a Vec3,
+            #[serde(serialize_with = "sym3")]
+            inertia_before: &'a Sym3,
+            #[serde(serialize_with = "sym3")]
+            inertia_after: &'a Sym3,
+            counter_masses: Option<&'a CounterMasses>,
+        }
+        Shown {
+            link: self.link,
+            name: &self.name,
+            mass_before: self.mass[0],
+            mass_after: self.mass[1],
+            com_before: &self.com[0],
+            com_after: &self.com[1],
+            inertia_before: &self.inertia[0],
+            inertia_after: &self.inertia[1],
+            counter_masses: self.counter_masses.as_ref(),
+        }
+        .serialize(s)
+    }
+}
+
+/// A design that met the target and passed its verification.
+#[derive(Clone, Debug)]
+pub struct Redesign {
+    /// The freedoms that produced it.
+    pub mode: DesignMode,
+    /// The redesigned arm, every joint, under its own name (`NAME-constant`).
+    pub robot: Robot,
+    /// The arm the target holds on: the redesigned lumped arm for a lump, else `robot`.
+    pub target_robot: Robot,
+    /// The GIM of `target_robot`: its constant coefficients (the mean over the joint space).
+    pub gim: DMatrix<f64>,
+    /// `U D Uᵀ` factors of `gim` (none when it is not positive definite).
+    pub factors: Option<Udu>,
+    /// The verification it passed.
+    pub verification: Verification,
+    /// Per-link changes (every link of the full arm, changed or not).
+    pub changes: Vec<LinkChange>,
+    /// Total added mass (kg; negative if mass was removed in the free mode).
+    pub added_mass: f64,
+    /// Per joint of the target arm, the inertia its motor sees: the GIM diagonal, before (mean
+    /// over the joint space) and after.
+    pub motor_inertia: Vec<[f64; 2]>,
+}
+
+/// Whether the target was met, with what belongs to each case.
+#[derive(Clone, Debug)]
+pub enum Outcome {
+    /// A design meeting the target was found and verified.
+    Feasible {
+        /// The design.
+        design: Box<Redesign>,
+    },
+    /// No design meeting the target was found.
+    Infeasible {
+        /// Why, most specific first.
+        reasons: Vec<Reason>,
+        /// What is achievable instead.
+        alternatives: Vec<Alternative>,
+        /// Links the solver reports forced degenerate, 0-based (last run that counts).
+        forced_degenerate: Vec<usize>,
+    },
+}
+
+/// The result of [`super::simplify`]: what was asked, what was found out on the way, and
+/// the [`Outcome`].
+#[derive(Clone, Debug)]
+pub struct SimplifyReport {
+    /// The name of the arm as given.
+    pub model: String,
+    /// The target asked.
+    pub target: SimplifyTarget,
+    /// The targeted joints, 0-based (of the lumped arm for a lump).
+    pub joints: Vec<usize>,
+    /// The targeted elements (row ≥ column, 0-based) of an element target; empty otherwise.
+    pub elements: Vec<(usize, usize)>,
+    /// The lump asked, if any.
+    pub lump: Option<Lump>,
+    /// Pairs (i, j), i < j, 0-based, of targeted revolute joints with parallel axes at every
+    /// configuration.
+    pub parallel_axes: Vec<(usize, usize)>,
+    /// The solver's account of each run, for people.
+    pub solver_log: Vec<String>,
+    /// Feasible (the design) or infeasible (reasons and alternatives).
+    pub outcome: Outcome,
+}
+
+impl SimplifyReport {
+    /// A design meeting the target was found and verified.
+    pub fn is_feasible(&self) -> bool {
+        matches!(self.outcome, Outcome::Feasible { .. })
+    }
+    /// The design, when feasible.
+    pub fn design(&self) -> Option<&Redesign> {
+        match &self.outcome {
+            Outcome::Feasible { design } => Some(design),
+            Outcome::Infeasible { .. } => None,
+        }
+    }
+    /// The redesigned arm (every joint), when feasible.
+    pub fn robot(&self) -> Option<&Robot> {
+        self.design().map(|d| &d.robot)
+    }
+    /// Why the target is infeasible (empty when feasible).
+    pub fn reasons(&self) -> &[Reason] {
+        match &self.outcome {
+            Outcome::Infeasible { reasons, .. } => reasons,
+            Outcome::Feasible { .. } => &[],
+        }
+    }
+    /// The reasons as one text (`; `-separated), when infeasible.
+    pub fn reason(&self) -> Option<String> {
+        (!self.is_feasible()).then(|| joined(self.reasons()))
+    }
+    /// What is achievable instead (empty when feasible).
+    pub fn alternatives(&self) -> &[Alternative] {
+        match &self.outcome {
+            Outcome::Infeasible { alternatives, .. } => alternatives,
+            Outcome::Feasible { .. } => &[],
+        }
+    }
+    /// Links forced degenerate, 0-based (empty when feasible).
+    pub fn forced_degenerate(&self) -> &[usize] {
+        match &self.outcome {
+            Outcome::Infeasible { forced_degenerate, .. } => forced_degenerate,
+            Outcome::Feasible { .. } => &[],
+        }
+    }
+
+    /// The JSON object of `denoc simplify --json` (keys in docs/design.md): every key
+    /// present in both outcomes, null or empty where the outcome has no such thing; indices
+    /// 1-based.
+    ///
+    /// # Errors
+    /// [`Error::Output`] if serialization fails (not expected: every key is a string).
+    ///
+    /// ```
+    /// use denoc::design::{simplify, SimplifyRequest, SimplifyTarget};
+    /// let robot = denoc::model::bundled("planar-2r").unwrap();
+    /// let report = simplify(&robot, &SimplifyRequest::new(SimplifyTarget::DECOUPLED)).unwrap();
+    /// let j = report.to_json().unwrap();
+    /// assert_eq!(j["feasible"], false);
+    /// assert_eq!(j["parallel_axes"], serde_json::json!([[1, 2]]));
+    /// assert_eq!(j["alternatives"][0]["coordinates"][0], "φ2 = θ1 + θ2");
+    /// ```
+    pub fn to_json(&self) -> Result<serde_json::Value> {
+        serde_json::to_value(self)
+            .map_err(|e| Error::Output { what: "the simplify report as JSON".into(), reason: e.to_string() })
+    }
+}
+
+impl Serialize for SimplifyReport {
+    fn serialize<S: Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        #[derive(Serialize)]
+        struct MotorInertia {
+            before_mean: f64,
+            after: f64,
+        }
+        #[derive(Serialize)]
+        struct Shown<'a> {
+            target: SimplifyTarget,
+            feasible: bool,
+            reason: Option<String>,
+            reasons: &'a [Reason],
+            alternatives: &'a [Alternative],
+            #[serde(serialize_with = "optional_rows")]
+            gim: Option<DMatrix<f64>>,
+            max_variation: Option<f64>,
+            changes: &'a [LinkChange],
+            model: &'a str,
+            #[serde(serialize_with = "one_based")]
+            joints: Vec<usize>,
+            #[serde(serialize_with = "one_based")]
+            elements: Vec<(usize, usize)>,
+            lump: Option<&'a Lump>,
+            mode: Option<DesignMode>,
+            factors: Option<&'a Udu>,
+            added_mass: Option<f64>,
+            motor_inertia: Vec<MotorInertia>,
+            verification: Option<&'a Verification>,
+            #[serde(serialize_with = "one_based")]
+            parallel_axes: Vec<(usize, usize)>,
+            #[serde(serialize_with = "one_based")]
+            forced_degenerate: Vec<usize>,
+        }
+        let d = self.design();
+        Shown {
+            target: self.target,
+            feasible: self.is_feasible(),
+            reason: self.reason(),
+            reasons: self.reasons(),
+            alternatives: self.alternatives(),
+            gim: d.map(|d| d.gim.clone()),
+            max_variation: d.map(|d| d.verification.max_variation),
+            changes: d.map_or(&[], |d| &d.changes),
+            model: &self.model,
+            joints: self.joints.clone(),
+            elements: self.elements.clone(),
+            lump: self.lump.as_ref(),
+            mode: d.map(|d| d.mode),
+            factors: d.and_then(|d| d.factors.as_ref()),
+            added_mass: d.map(|d| d.added_mass),
+            motor_inertia: d
+                .map_or(&[][..], |d| &d.motor_inertia)
+                .iter()
+                .map(|m| MotorInertia { before_mean: m[0], after: m[1] })
+                .collect(),
+            verification: d.map(|d| &d.verification),
+            parallel_axes: self.parallel_axes.clone(),
+            forced_degenerate: self.forced_degenerate().to_vec(),
+        }
+        .serialize(s)
+    }
+}
+
+/// The redesigned arm under its own name (`NAME-constant`, `NAME-decoupled+balanced`), so
+/// reports and files written from it do not pass for the original.
+pub(super) fn renamed(robot: Robot, target: SimplifyTarget) -> Result<Robot> {
+    let mut spec = robot.to_spec();
+    spec.name = format!("{}-{}", spec.name, target.to_string().replace('+', "-"));
+    Robot::new(spec)
+}
+
+/// The change table.
+pub(super) fn link_changes(
+    before: &Robot,
+    after: &Robot,
+    pi0: &DVector<f64>,
+    pi: &DVector<f64>,
+    mode: DesignMode,
+) -> Vec<LinkChange> {
+    (0..before.dof())
+        .map(|k| {
+            let (b, a) = (&before.links()[k].inertial, &after.links()[k].inertial);
+            let counter_masses = if mode == DesignMode::GainOnly {
+                let block = |v: &DVector<f64>| -> [f64; 10] { std::array::from_fn(|i| v[10 * k + i]) };
+                let delta = PseudoInertia::from_matrix(
+                    &(PseudoInertia::from_parameters(&block(pi)).matrix()
+                        - PseudoInertia::from_parameters(&block(pi0)).matrix()),
+                );
+                realize(&delta).ok().filter(|c| c.mass > 1e-9 * b.mass)
+            } else {
+                None
+            };
+            LinkChange {
+                link: k,
+                name: before.links()[k].name.clone(),
+                mass: [b.mass, a.mass],
+                com: [b.com.clone(), a.com.clone()],
+                inertia: [b.inertia.clone(), a.inertia.clone()],
+                counter_masses,
+            }
+        })
+        .collect()
+}

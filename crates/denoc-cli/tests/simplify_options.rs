@@ -227,15 +227,25 @@ fn malformed_options_exit_2_naming_the_flag_and_write_nothing() {
         ("saha2006-fig3", &["--target", "constant", "--link", "4:fixed"], &["--link 4:fixed", "3 links"]),
         ("saha2006-fig3", &["--target", "constant", "--link", "2:com"], &["--link", "2:com", "inertia"]),
         ("saha2006-fig3", &["--target", "constant", "--com-box", "2:1,2,3"], &["--com-box", "6 needed"]),
-        ("saha2006-fig3", &["--target", "constant", "--com-box", "2:1,0,0,1,0,1"], &["--com-box", "reversed"]),
+        ("saha2006-fig3", &["--target", "constant", "--com-box", "2:1,0,0,1,0,1"], &["--com-box", "lower ≤ upper"]),
         ("saha2006-fig3", &["--target", "constant", "--com-ellipsoid", "2:0,0,0,1,-1,1"], &["--com-ellipsoid", "-1"]),
         ("saha2006-fig3", &["--target", "constant", "--weight", "2:-1"], &["--weight", "-1"]),
         ("saha2006-fig3", &["--target", "constant", "--weight", "7:1"], &["--weight 7:1", "link 7"]),
         ("saha2006-fig3", &["--target", "constant", "--max-added-mass", "-3"], &["--max-added-mass", "-3"]),
         ("saha2006-fig3", &["--target", "constant", "--max-added-mass", "2:inf"], &["--max-added-mass", "inf"]),
-        ("saha2006-fig3", &["--target", "constant", "--samples", "0"], &["--samples"]),
+        ("saha2006-fig3", &["--target", "constant", "--samples", "0"], &["--samples = 0"]),
+        ("saha2006-fig3", &["--target", "constant", "--samples", "-5"], &["--samples", "-5"]),
+        (
+            "saha2006-fig3",
+            &["--target", "constant", "--samples", "1000001"],
+            &["--samples", "1000001 samples", "limit of 1000000"],
+        ),
         ("planar-2r", &["--target", "constant", "--elements", "3:1"], &["--elements 3:1", "2 joints"]),
-        ("planar-2r", &["--target", "constant", "--reach-factor", "0"], &["--reach-factor", "'0'"]),
+        ("planar-2r", &["--target", "constant", "--reach-factor", "0"], &["--reach-factor = 0: must be positive"]),
+        ("planar-2r", &["--target", "constant", "--reach-factor", "-1"], &["--reach-factor = -1: must be positive"]),
+        ("planar-2r", &["--target", "constant", "--reach-factor", "nan"], &["--reach-factor = NaN"]),
+        ("planar-2r", &["--target", "constant", "--reach-factor", "x"], &["--reach-factor", "'x'"]),
+        ("saha2006-fig3", &["--target", "constant", "--seed", "-1"], &["--seed", "-1"]),
         (
             "planar-2r",
             &["--target", "constant", "--free", "--counter-masses-only"],
@@ -302,7 +312,11 @@ fn material_is_only_added_unless_free_is_given() {
     // would do it: by default an alternative, exit 1
     let j = denoc(["simplify", "panda", "--target", "balanced", "--json"]).expect_code(1).json();
     let reason = j["reason"].as_str().unwrap();
-    assert!(reason.contains("--reach-factor"), "{reason}");
+    assert!(reason.contains("reach factor 1.5"), "{reason}");
+    let held = j["reasons"].as_array().unwrap().iter().find(|r| r["kind"] == "held_by_bounds").unwrap();
+    assert_eq!(held["reach_factor"], 1.5, "{held}");
+    let text = denoc(["simplify", "panda", "--target", "balanced"]).expect_code(1).stdout;
+    assert!(text.contains("--reach-factor F sets the counter-masses' reach"), "{text}");
     let alts = j["alternatives"].as_array().unwrap();
     let free = alts.iter().find(|a| a["options"].as_str().is_some_and(|o| o.ends_with("--free"))).unwrap();
     assert_eq!(free["verified"], true, "{free}");

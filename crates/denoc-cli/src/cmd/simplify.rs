@@ -10,13 +10,13 @@ use crate::MODEL_HELP;
 use anyhow::bail;
 use denoc::design::simplify::MAX_VARIATION;
 use denoc::design::{
-    simplify, Alternative, ComEllipsoid, GimTarget, LinkChange, LinkRule, Lump, SimplifyReport, SimplifyRequest,
-    SimplifyTarget, Udu,
+    simplify, Alternative, AlternativeRequest, ComEllipsoid, GimTarget, LinkRule, Lump, Reason, SimplifyReport,
+    SimplifyRequest, SimplifyTarget, Udu,
 };
 use denoc::model::{toml_format, urdf};
 use denoc::spatial::Sym3;
-use denoc::Robot;
-use serde_json::{json, Value};
+use denoc::{Error, Robot};
+use serde_json::Value;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -84,14 +84,15 @@ pub struct SimplifyArgs {
     #[arg(long)]
     free: bool,
     /// Reach of the counter-masses: their RMS distance from the link's joint origin at most
-    /// F · max(link size, arm length scale) (default 1.5)
-    #[arg(long, value_name = "F", default_value_t = 1.5, value_parser = reach_arg)]
+    /// F · max(link size, arm length scale) (F > 0, default 1.5)
+    #[arg(long, value_name = "F", default_value_t = 1.5, allow_negative_numbers = true)]
     reach_factor: f64,
-    /// Random configurations of the verification
-    #[arg(long, value_name = "N", default_value_t = 1000, value_parser = clap::value_parser!(u64).range(1..))]
+    /// Random configurations of the verification, 1 to 1000000 (each costs a GIM evaluation
+    /// per design verified)
+    #[arg(long, value_name = "N", default_value_t = 1000, allow_negative_numbers = true)]
     samples: u64,
     /// Seed of every random sample
-    #[arg(long, value_name = "N", default_value_t = 1)]
+    #[arg(long, value_name = "N", default_value_t = 1, allow_negative_numbers = true)]
     seed: u64,
     /// Write the redesigned model (every joint) here (.toml or .urdf, atomically) when the
     /// target is met
@@ -191,13 +192,6 @@ pub struct LumpAt(Vec<f64>);
 
 fn lump_at_arg(text: &str) -> Result<LumpAt, String> {
     crate::vector::parse(text).map(LumpAt)
-}
-
-fn reach_arg(text: &str) -> Result<f64, String> {
-    match text.trim().parse::<f64>() {
-        Ok(f) if f > 0.0 && f.is_finite() => Ok(f),
-        _ => Err(format!("'{text}' is not a reach factor: give a positive number, e.g. 1.0")),
-    }
 }
 
 fn target_arg(text: &str) -> Result<SimplifyTarget, String> {
@@ -302,35 +296,19 @@ fn com_box_arg(text: &str) -> Result<PerLink<[[f64; 2]; 3]>, String> {
     let (link, rest) = link_and(text, "2:-0.1,0.1,-0.05,0.05,0,0.3")?;
     let v = numbers(rest, 6, "XLO,XHI,YLO,YHI,ZLO,ZHI (m)")?;
     let value = [[v[0], v[1]], [v[2], v[3]], [v[4], v[5]]];
-    for (axis, [lo, hi]) in ["x", "y", "z"].iter().zip(value) {
-        if lo > hi {
-            return Err(format!("the {axis} bounds {lo}, {hi} are reversed: give the low bound first"));
-        }
-    }
     Ok(PerLink { link, value, text: text.to_string() })
 }
 
 fn com_ellipsoid_arg(text: &str) -> Result<PerLink<[f64; 6]>, String> {
     let (link, rest) = link_and(text, "2:0.1,0,0,0.05,0.05,0.05")?;
     let v = numbers(rest, 6, "CX,CY,CZ,AX,AY,AZ (m)")?;
-    if let Some(a) = v[3..].iter().find(|&&a| a <= 0.0) {
-        return Err(format!("the semi-axis {a} is not positive: give three semi-axes above 0"));
-    }
     Ok(PerLink { link, value: std::array::from_fn(|i| v[i]), text: text.to_string() })
 }
 
-/// A finite number, `> 0` or `>= 0`.
-fn positive(text: &str, zero_ok: bool, what: &str) -> Result<f64, String> {
+/// A number (its range is the library's to check: [`flagged`] names the flag).
+fn number_of(text: &str) -> Result<f64, String> {
     let text = text.trim();
-    let Ok(x) = text.parse::<f64>() else {
-        return Err(format!("'{text}' is not a number"));
-    };
-    let ok = x.is_finite() && (x > 0.0 || (zero_ok && x == 0.0));
-    if ok {
-        Ok(x)
-    } else {
-        Err(format!("{what} {text} must be {} and finite", if zero_ok { "at least 0" } else { "above 0" }))
-    }
+    text.parse::<f64>().map_err(|_| format!("'{text}' is not a number"))
 }
 
 fn max_added_mass_arg(text: &str) -> Result<MaxAddedMass, String> {
@@ -341,12 +319,12 @@ fn max_added_mass_arg(text: &str) -> Result<MaxAddedMass, String> {
         }
         None => (None, text),
     };
-    Ok(MaxAddedMass { link, kg: positive(kg, true, "the added mass (kg)")?, text: text.to_string() })
+    Ok(MaxAddedMass { link, kg: number_of(kg)?, text: text.to_string() })
 }
 
 fn weight_arg(text: &str) -> Result<PerLink<f64>, String> {
     let (link, w) = link_and(text, "2:10")?;
-    Ok(PerLink { link, value: positive(w, false, "the weight")?, text: text.to_string() })
+    Ok(PerLink { link, value: number_of(w)?, text: text.to_string() })
 }
 
 /// Output format of `--out`, from its extension.
@@ -450,7 +428,7 @@ fn request(robot: &Robot, args: &SimplifyArgs) -> anyhow::Result<SimplifyRequest
         rule.max_added_mass = args.max_added_mass.iter().rev().find(|m| m.link == Some(k + 1)).map(|m| m.kg).or(every);
     }
     req.links = rules.into_values().collect();
-    req.samples = usize::try_from(args.samples)?;
+    req.samples = usize::try_from(args.samples).unwrap_or(usize::MAX);
     req.seed = args.seed;
     req.allow_free = args.free;
     req.reach_factor = args.reach_factor;
@@ -465,113 +443,112 @@ fn last<T: Copy>(options: &[PerLink<T>], k: usize) -> Option<T> {
 /// Run `simplify`; `Ok(false)` when the target is infeasible (exit 1).
 ///
 /// # Errors
-/// A bad `--out` (checked before any work), options the arm does not fit, library errors,
-/// I/O errors.
+/// A bad `--out` (checked before any work), options the arm does not fit, library errors
+/// (naming the flag, [`flagged`]), I/O errors.
 pub fn run(robot: &Robot, args: &SimplifyArgs) -> anyhow::Result<bool> {
     let urdf_out = args.out.as_deref().map(out_format).transpose()?;
     let request = request(robot, args)?;
-    let report = simplify(robot, &request)?;
+    let report = simplify(robot, &request).map_err(flagged)?;
     let mut written = None;
-    if let (Some(path), Some(is_urdf), Some(new)) = (args.out.as_deref(), urdf_out, report.robot.as_ref()) {
+    if let (Some(path), Some(is_urdf), Some(new)) = (args.out.as_deref(), urdf_out, report.robot()) {
         let text = if is_urdf { urdf::to_string(new) } else { toml_format::to_string(new) };
         write_atomically(path, text.as_bytes())?;
         written = Some(path.display().to_string());
     }
     if args.json {
-        println!("{}", serde_json::to_string(&to_json(robot, &report, written.as_deref()))?);
+        println!("{}", serde_json::to_string(&to_json(robot, &report, written.as_deref())?)?);
     } else {
         print!("{}", render(robot, &args.model, &report, written.as_deref(), args.out.as_deref()));
     }
-    Ok(report.feasible)
+    Ok(report.is_feasible())
 }
 
-fn sym(s: &Sym3) -> Value {
-    json!({"xx": s.xx, "yy": s.yy, "zz": s.zz, "xy": s.xy, "xz": s.xz, "yz": s.yz})
-}
-
-fn factors_json(f: &Udu) -> Value {
-    json!({"u": rows!(&f.u), "d": f.d.as_slice()})
-}
-
-fn change_json(c: &LinkChange) -> Value {
-    let counter = c.counter_masses.as_ref().map(|cm| {
-        json!({
-            "mass": cm.mass,
-            "centre": cm.centre.to_array(),
-            "points": cm.points.iter().map(|p| json!({"mass": p.mass, "position": p.position.to_array()})).collect::<Vec<_>>(),
-            "bars": cm.bars.iter().map(|b| json!({
-                "mass": b.mass, "centre": b.centre.to_array(), "direction": b.direction.to_array(), "length": b.length
-            })).collect::<Vec<_>>(),
-        })
-    });
-    json!({
-        "link": c.link + 1,
-        "name": c.name,
-        "mass_before": c.mass[0],
-        "mass_after": c.mass[1],
-        "com_before": c.com[0].to_array(),
-        "com_after": c.com[1].to_array(),
-        "inertia_before": sym(&c.inertia[0]),
-        "inertia_after": sym(&c.inertia[1]),
-        "counter_masses": counter,
+/// The flag of a library setting named by `what` ([`Error::InvalidOption`] and friends).
+fn flag_of(what: &str) -> Option<&'static str> {
+    Some(match what {
+        "reach factor" => "--reach-factor",
+        "verification samples" => "--samples",
+        "targeted joints" | "joint" => "--joints",
+        "targeted elements" | "element row or column" => "--elements",
+        "simplify target" => "--target",
+        "partial target" => "--joints/--elements",
+        "link" => "--link",
+        _ => match what.rsplit_once(", field ")?.1 {
+            "weight" => "--weight",
+            "com_box" => "--com-box",
+            "com_ellipsoid" => "--com-ellipsoid",
+            "max_added_mass" => "--max-added-mass",
+            "added_reach" => "--reach-factor",
+            _ => return None,
+        },
     })
 }
 
-fn alternative_json(a: &Alternative) -> Value {
-    json!({
-        "summary": a.summary,
-        "options": a.options,
-        "coordinates": a.coordinates,
-        "meaning": a.meaning,
-        "gim": a.gim.as_ref().map(|g| rows!(g)),
-        "factors": a.factors.as_ref().map(factors_json),
-        "max_off_diagonal": a.max_off_diagonal,
-        "max_variation": a.max_variation,
-        "varying_elements": a.varying_elements.iter().map(|&((r, c), v)| json!({"row": r + 1, "col": c + 1, "variation": v})).collect::<Vec<_>>(),
-        "verified": a.verified,
-    })
+/// A library error in the command line's words: the flag it concerns in front
+/// (`--reach-factor = -1: must be positive and finite`).
+fn flagged(e: Error) -> anyhow::Error {
+    let message = match &e {
+        Error::InvalidOption { what, value, reason } => match flag_of(what) {
+            // a setting of its own: the flag stands for it
+            Some(flag) if !what.contains(", field ") => format!("{flag} = {value}: {reason}"),
+            Some(flag) => format!("{flag}: {e}"),
+            None => return e.into(),
+        },
+        Error::TooLarge { what, .. } | Error::Conflict { what, .. } => match flag_of(what) {
+            Some(flag) => format!("{flag}: {e}"),
+            None if what.starts_with("the rule of link") => format!("--link: {e}"),
+            None => return e.into(),
+        },
+        Error::OutOfRange { what, .. } => match flag_of(what) {
+            Some(flag) => format!("{flag}: {e}"),
+            None => return e.into(),
+        },
+        _ => return e.into(),
+    };
+    anyhow::anyhow!(message)
 }
 
-/// The `--json` object (design.md §7 keys, then more).
-fn to_json(robot: &Robot, r: &SimplifyReport, output: Option<&str>) -> Value {
-    let v = r.verification.as_ref();
-    json!({
-        "target": r.target.to_string(),
-        "feasible": r.feasible,
-        "reason": r.reason,
-        "alternatives": r.alternatives.iter().map(alternative_json).collect::<Vec<_>>(),
-        "gim": r.gim.as_ref().map(|g| rows!(g)),
-        "max_variation": v.map(|v| v.max_variation),
-        "changes": r.changes.iter().map(change_json).collect::<Vec<_>>(),
-        "output": output,
-        "model": robot.name(),
-        "joints": r.joints.iter().map(|j| j + 1).collect::<Vec<_>>(),
-        "elements": r.elements.iter().map(|&(i, j)| [i + 1, j + 1]).collect::<Vec<_>>(),
-        "lump": r.lump.as_ref().map(|l| json!({
-            "joints": ((l.keep + 1)..=robot.dof()).collect::<Vec<_>>(),
-            "at": l.at,
-        })),
-        "mode": r.mode.map(|m| match m {
-            denoc::design::DesignMode::GainOnly => "gain_only",
-            denoc::design::DesignMode::Free => "free",
-        }),
-        "factors": r.factors.as_ref().map(factors_json),
-        "added_mass": r.added_mass,
-        "motor_inertia": r.motor_inertia.iter().map(|m| json!({"before_mean": m[0], "after": m[1]})).collect::<Vec<_>>(),
-        "verification": v.map(|v| json!({
-            "samples": v.samples,
-            "max_variation": v.max_variation,
-            "exact_variation": v.exact_variation,
-            "max_coriolis": v.max_coriolis,
-            "max_off_diagonal": v.max_off_diagonal,
-            "max_gravity": v.max_gravity,
-            "exact_gravity": v.exact_gravity,
-            "problems": v.problems,
-            "passed": v.passed,
-        })),
-        "parallel_axes": r.parallel_axes.iter().map(|&(i, j)| [i + 1, j + 1]).collect::<Vec<_>>(),
-        "forced_degenerate": r.forced_degenerate.iter().map(|k| k + 1).collect::<Vec<_>>(),
-    })
+/// The `denoc simplify` options of an alternative's request (target, partial target, mode),
+/// for people: `--target constant --lump 4-6 --free`.
+fn options_text(request: &AlternativeRequest) -> String {
+    let list = |ks: &mut dyn Iterator<Item = String>| ks.collect::<Vec<_>>().join(",");
+    let mut o = format!("--target {}", request.target);
+    if let Some(j) = &request.joints {
+        o += &format!(" --joints {}", list(&mut j.iter().map(|k| (k + 1).to_string())));
+    }
+    if let Some(e) = &request.elements {
+        o += &format!(" --elements {}", list(&mut e.iter().map(|(r, c)| format!("{}:{}", r + 1, c + 1))));
+    }
+    if let Some(l) = &request.lump {
+        let dof = l.keep + l.at.len();
+        if l.keep + 1 == dof {
+            o += &format!(" --lump {dof}");
+        } else {
+            o += &format!(" --lump {}-{dof}", l.keep + 1);
+        }
+        if l.at.iter().any(|&x| x != 0.0) {
+            o += &format!(" --lump-at {}", list(&mut l.at.iter().map(|x| x.to_string())));
+        }
+    }
+    if request.allow_free {
+        o += " --free";
+    }
+    o
+}
+
+/// The `--json` object: the library's ([`SimplifyReport::to_json`], keys in docs/design.md)
+/// with what only the command knows: `output` (the file written) and, per alternative,
+/// `options` (the flags that ask for it).
+fn to_json(robot: &Robot, r: &SimplifyReport, output: Option<&str>) -> anyhow::Result<Value> {
+    let mut j = r.to_json()?;
+    debug_assert_eq!(j["model"], robot.name());
+    if let Some(alternatives) = j.get_mut("alternatives").and_then(Value::as_array_mut) {
+        for (shown, a) in alternatives.iter_mut().zip(r.alternatives()) {
+            shown["options"] = a.request().map(options_text).into();
+        }
+    }
+    j["output"] = output.into();
+    Ok(j)
 }
 
 /// Coordinates with rounding noise (below 1e-12 m) shown as 0.
@@ -654,7 +631,7 @@ fn partial_text(robot: &Robot, r: &SimplifyReport) -> String {
             "{} locked at {at} and lumped as a rigid payload on link {}; {} {}\n",
             joints_word(&locked),
             l.keep,
-            if r.feasible { "the GIM below is that of" } else { "the target is posed on" },
+            if r.is_feasible() { "the GIM below is that of" } else { "the target is posed on" },
             joints_word(&kept)
         );
     }
@@ -663,7 +640,7 @@ fn partial_text(robot: &Robot, r: &SimplifyReport) -> String {
 
 /// The verification lines of a feasible design.
 fn verification_text(r: &SimplifyReport) -> String {
-    let Some(v) = &r.verification else {
+    let Some(v) = r.design().map(|d| &d.verification) else {
         return String::new();
     };
     let mut s = String::new();
@@ -708,35 +685,35 @@ fn verification_text(r: &SimplifyReport) -> String {
 
 /// One alternative to an infeasible target.
 fn alternative_text(robot: &Robot, model: &str, r: &SimplifyReport, a: &Alternative) -> String {
-    let mut s = format!("\nachievable instead: {}\n", a.summary);
-    if let Some(o) = &a.options {
+    let mut s = format!("\nachievable instead: {a}\n");
+    if let Some(o) = a.request().map(options_text) {
         s += &format!("  ask for it with: denoc simplify {} {o}\n", shell_word(model));
     }
-    for c in &a.coordinates {
+    for c in a.coordinates() {
         s += &format!("  new coordinate: {c}\n");
     }
-    for m in &a.meaning {
+    for m in a.meaning() {
         s += &format!("  {m}\n");
     }
     // a coordinate change acts on the targeted joints; a lumped design's GIM is that of the
     // first joints
-    let joints: &[usize] = if a.factors.is_some() { &r.joints } else { &[] };
-    if let Some(g) = &a.gim {
+    let joints: &[usize] = if a.factors().is_some() { &r.joints } else { &[] };
+    if let Some(g) = a.gim() {
         s += "  constant GIM of that design (kg·m²):\n";
         s += &indent(&crate::format::matrix(&labels(robot, joints, g.nrows()), &rows!(g)));
     }
-    if let Some(f) = &a.factors {
+    if let Some(f) = a.factors() {
         s += &factors_text(&labels(robot, joints, f.u.nrows()), f);
     }
     // a coordinate change (with factors): its diagonality in the new coordinates; the nearest
     // design's off-diagonal size is in its summary
-    if let (Some(x), Some(_)) = (a.max_off_diagonal, a.factors.as_ref()) {
+    if let (Some(x), Some(_)) = (a.max_off_diagonal(), a.factors()) {
         s += &format!(
             "  verified: off-diagonal / smallest diagonal of U⁻¹ M(q) U⁻ᵀ ≤ {} over random configurations\n",
             num(x)
         );
     }
-    s += &match (a.max_variation, a.verified) {
+    s += &match (a.max_variation(), a.verified()) {
         (Some(x), true) => format!(
             "  verified: GIM variation {} (relative, over random configurations; a constant GIM has at most {})\n",
             num(x),
@@ -752,24 +729,27 @@ fn alternative_text(robot: &Robot, model: &str, r: &SimplifyReport, a: &Alternat
 /// Text output.
 fn render(robot: &Robot, model: &str, r: &SimplifyReport, written: Option<&str>, asked: Option<&Path>) -> String {
     let mut s = format!("simplify {} --target {}: ", robot.name(), r.target);
-    if !r.feasible {
+    let Some(d) = r.design() else {
         s += "INFEASIBLE\n";
         s += &partial_text(robot, r);
-        s += &format!("reason: {}\n", r.reason.as_deref().unwrap_or("-"));
-        for a in &r.alternatives {
+        s += &format!("reason: {}\n", r.reason().unwrap_or_default());
+        if r.reasons().iter().any(|x| matches!(x, Reason::HeldByBounds { reach_factor: Some(_), .. })) {
+            s += "  (--reach-factor F sets the counter-masses' reach)\n";
+        }
+        for a in r.alternatives() {
             s += &alternative_text(robot, model, r, a);
         }
         if asked.is_some() {
             s += "no model written (the target is not met)\n";
         }
         return s;
-    }
-    s += &format!("feasible, {}\n", r.mode.map(|m| m.to_string()).unwrap_or_default());
+    };
+    s += &format!("feasible, {}\n", d.mode);
     s += &partial_text(robot, r);
     s += &verification_text(r);
     s += &format!(
         "added mass: {} kg\n\nper link (compiled link frames: origin on the joint axis, z along it):\n",
-        num(r.added_mass)
+        num(d.added_mass)
     );
     let mut t = Table::new(&[
         ("link", Align::Left),
@@ -778,7 +758,7 @@ fn render(robot: &Robot, model: &str, r: &SimplifyReport, written: Option<&str>,
         ("com before", Align::Left),
         ("com after", Align::Left),
     ]);
-    for c in &r.changes {
+    for c in &d.changes {
         t.row(vec![
             format!("{} {}", c.link + 1, c.name),
             num(c.mass[0]),
@@ -788,7 +768,7 @@ fn render(robot: &Robot, model: &str, r: &SimplifyReport, written: Option<&str>,
         ]);
     }
     s += &t.render();
-    for c in &r.changes {
+    for c in &d.changes {
         s += &format!(
             "link {}: inertia about the mass centre {} -> {}\n",
             c.link + 1,
@@ -806,21 +786,20 @@ fn render(robot: &Robot, model: &str, r: &SimplifyReport, written: Option<&str>,
             }
         }
     }
-    if let Some(g) = &r.gim {
-        s += &if r.target.gim == GimTarget::Any {
-            "\nGIM, mean over the joint space (kg·m², not targeted):\n".to_string()
-        } else if r.joints.len() < g.nrows() {
-            format!("\nGIM, mean over the joint space (kg·m²), constant among {}:\n", joints_word(&r.joints))
-        } else {
-            "\nconstant GIM (kg·m²):\n".to_string()
-        };
-        s += &crate::format::matrix(&labels(robot, &[], g.nrows()), &rows!(g));
-    }
-    if let Some(f) = &r.factors {
+    let g = &d.gim;
+    s += &if r.target.gim == GimTarget::Any {
+        "\nGIM, mean over the joint space (kg·m², not targeted):\n".to_string()
+    } else if r.joints.len() < g.nrows() {
+        format!("\nGIM, mean over the joint space (kg·m²), constant among {}:\n", joints_word(&r.joints))
+    } else {
+        "\nconstant GIM (kg·m²):\n".to_string()
+    };
+    s += &crate::format::matrix(&labels(robot, &[], g.nrows()), &rows!(g));
+    if let Some(f) = &d.factors {
         s += &factors_text(&labels(robot, &[], f.u.nrows()), f);
     }
     let mut t = Table::new(&[("joint", Align::Left), ("before (mean)", Align::Right), ("after", Align::Right)]);
-    for (j, m) in r.motor_inertia.iter().enumerate() {
+    for (j, m) in d.motor_inertia.iter().enumerate() {
         t.row(vec![format!("{} {}", j + 1, joint_name(robot, j)), num(m[0]), num(m[1])]);
     }
     s += "\ninertia each motor sees (GIM diagonal, kg·m²):\n";

@@ -115,6 +115,15 @@ pub enum LumpedResult {
 
 impl Alternative {
     /// The request that asks for it, when it is a different request.
+    /// ```
+    /// # use denoc::design::{simplify, SimplifyRequest, SimplifyTarget};
+    /// # let robot = denoc::model::bundled("planar-2r").unwrap();
+    /// # let r = simplify(&robot, &SimplifyRequest::new(SimplifyTarget::DECOUPLED)).unwrap();
+    /// // planar 2R, decoupled: the coordinate change of its constant design
+    /// let a = &r.alternatives()[0];
+    /// // the constant design needs no free mode: nothing else to ask for
+    /// assert!(a.request().is_none());
+    /// ```
     pub fn request(&self) -> Option<&AlternativeRequest> {
         match self {
             Alternative::FreeMode { request, .. } | Alternative::Lumped { request, .. } => Some(request),
@@ -123,6 +132,15 @@ impl Alternative {
         }
     }
     /// The constant GIM of that design, when it has one.
+    /// ```
+    /// # use denoc::design::{simplify, SimplifyRequest, SimplifyTarget};
+    /// # let robot = denoc::model::bundled("planar-2r").unwrap();
+    /// # let r = simplify(&robot, &SimplifyRequest::new(SimplifyTarget::DECOUPLED)).unwrap();
+    /// // planar 2R, decoupled: the coordinate change of its constant design
+    /// let a = &r.alternatives()[0];
+    /// let gim = a.gim().unwrap();
+    /// assert!((gim[(1, 0)] - gim[(1, 1)]).abs() < 1e-9 * gim[(1, 1)]); // i21 = i22: parallel axes
+    /// ```
     pub fn gim(&self) -> Option<&DMatrix<f64>> {
         match self {
             Alternative::FreeMode { gim, .. } | Alternative::CoordinateChange { gim, .. } => Some(gim),
@@ -131,6 +149,15 @@ impl Alternative {
         }
     }
     /// Its `U D Uᵀ` factors (coordinate changes).
+    /// ```
+    /// # use denoc::design::{simplify, SimplifyRequest, SimplifyTarget};
+    /// # let robot = denoc::model::bundled("planar-2r").unwrap();
+    /// # let r = simplify(&robot, &SimplifyRequest::new(SimplifyTarget::DECOUPLED)).unwrap();
+    /// // planar 2R, decoupled: the coordinate change of its constant design
+    /// let a = &r.alternatives()[0];
+    /// let f = a.factors().unwrap();
+    /// assert!((f.u[(0, 1)] - 1.0).abs() < 1e-9 && f.d.iter().all(|&d| d > 0.0));
+    /// ```
     pub fn factors(&self) -> Option<&Udu> {
         match self {
             Alternative::CoordinateChange { factors, .. } => Some(factors),
@@ -138,6 +165,14 @@ impl Alternative {
         }
     }
     /// The new coordinates (coordinate changes).
+    /// ```
+    /// # use denoc::design::{simplify, SimplifyRequest, SimplifyTarget};
+    /// # let robot = denoc::model::bundled("planar-2r").unwrap();
+    /// # let r = simplify(&robot, &SimplifyRequest::new(SimplifyTarget::DECOUPLED)).unwrap();
+    /// // planar 2R, decoupled: the coordinate change of its constant design
+    /// let a = &r.alternatives()[0];
+    /// assert_eq!(a.coordinates(), ["φ2 = θ1 + θ2"]);
+    /// ```
     pub fn coordinates(&self) -> &[String] {
         match self {
             Alternative::CoordinateChange { coordinates, .. } => coordinates,
@@ -145,6 +180,14 @@ impl Alternative {
         }
     }
     /// The mechanical meaning (coordinate changes).
+    /// ```
+    /// # use denoc::design::{simplify, SimplifyRequest, SimplifyTarget};
+    /// # let robot = denoc::model::bundled("planar-2r").unwrap();
+    /// # let r = simplify(&robot, &SimplifyRequest::new(SimplifyTarget::DECOUPLED)).unwrap();
+    /// // planar 2R, decoupled: the coordinate change of its constant design
+    /// let a = &r.alternatives()[0];
+    /// assert!(a.meaning()[0].contains("absolute angle θ1+θ2"));
+    /// ```
     pub fn meaning(&self) -> &[String] {
         match self {
             Alternative::CoordinateChange { meaning, .. } => meaning,
@@ -153,6 +196,14 @@ impl Alternative {
     }
     /// Verified off-diagonal size: in the new coordinates (coordinate changes), or of the
     /// nearest design (decoupled targets).
+    /// ```
+    /// # use denoc::design::{simplify, SimplifyRequest, SimplifyTarget};
+    /// # let robot = denoc::model::bundled("planar-2r").unwrap();
+    /// # let r = simplify(&robot, &SimplifyRequest::new(SimplifyTarget::DECOUPLED)).unwrap();
+    /// // planar 2R, decoupled: the coordinate change of its constant design
+    /// let a = &r.alternatives()[0];
+    /// assert!(a.max_off_diagonal().unwrap() <= 1e-9);
+    /// ```
     pub fn max_off_diagonal(&self) -> Option<f64> {
         match self {
             Alternative::CoordinateChange { max_off_diagonal, .. } => Some(*max_off_diagonal),
@@ -161,6 +212,14 @@ impl Alternative {
         }
     }
     /// Verified GIM variation of that design (relative).
+    /// ```
+    /// # use denoc::design::{simplify, SimplifyRequest, SimplifyTarget};
+    /// # let robot = denoc::model::bundled("planar-2r").unwrap();
+    /// # let r = simplify(&robot, &SimplifyRequest::new(SimplifyTarget::DECOUPLED)).unwrap();
+    /// // planar 2R, decoupled: the coordinate change of its constant design
+    /// let a = &r.alternatives()[0];
+    /// assert!(a.max_variation().unwrap() <= 1e-9);
+    /// ```
     pub fn max_variation(&self) -> Option<f64> {
         match self {
             Alternative::FreeMode { max_variation, .. } | Alternative::CoordinateChange { max_variation, .. } => {
@@ -172,6 +231,14 @@ impl Alternative {
         }
     }
     /// The elements that still vary at the nearest design, largest first.
+    /// ```
+    /// # use denoc::design::{simplify, SimplifyRequest, SimplifyTarget};
+    /// # let robot = denoc::model::bundled("planar-2r").unwrap();
+    /// # let r = simplify(&robot, &SimplifyRequest::new(SimplifyTarget::DECOUPLED)).unwrap();
+    /// // planar 2R, decoupled: the coordinate change of its constant design
+    /// let a = &r.alternatives()[0];
+    /// assert!(a.varying_elements().is_empty()); // only the nearest design lists them
+    /// ```
     pub fn varying_elements(&self) -> &[((usize, usize), f64)] {
         match self {
             Alternative::Nearest { varying_elements, .. } => varying_elements,
@@ -181,6 +248,14 @@ impl Alternative {
     /// Checked by the f64 kernels: a design meeting a (partial) target passed its
     /// verification, a coordinate change diagonalized the GIM at random configurations, the
     /// nearest design's residual variation was measured.
+    /// ```
+    /// # use denoc::design::{simplify, SimplifyRequest, SimplifyTarget};
+    /// # let robot = denoc::model::bundled("planar-2r").unwrap();
+    /// # let r = simplify(&robot, &SimplifyRequest::new(SimplifyTarget::DECOUPLED)).unwrap();
+    /// // planar 2R, decoupled: the coordinate change of its constant design
+    /// let a = &r.alternatives()[0];
+    /// assert!(a.verified());
+    /// ```
     pub fn verified(&self) -> bool {
         match self {
             Alternative::FreeMode { verified, .. } | Alternative::CoordinateChange { verified, .. } => *verified,
@@ -191,6 +266,15 @@ impl Alternative {
     }
     /// The kind, as serialized: `free_mode`, `coordinate_change`, `no_constant_gim`,
     /// `lumped`, `nearest`.
+    /// ```
+    /// # use denoc::design::{simplify, SimplifyRequest, SimplifyTarget};
+    /// # let robot = denoc::model::bundled("planar-2r").unwrap();
+    /// # let r = simplify(&robot, &SimplifyRequest::new(SimplifyTarget::DECOUPLED)).unwrap();
+    /// // planar 2R, decoupled: the coordinate change of its constant design
+    /// let a = &r.alternatives()[0];
+    /// assert_eq!(a.kind(), "coordinate_change");
+    /// assert!(a.to_string().starts_with("make the GIM constant"));
+    /// ```
     pub fn kind(&self) -> &'static str {
         match self {
             Alternative::FreeMode { .. } => "free_mode",

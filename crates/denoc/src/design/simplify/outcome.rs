@@ -213,10 +213,24 @@ pub struct SimplifyReport {
 
 impl SimplifyReport {
     /// A design meeting the target was found and verified.
+    /// ```
+    /// # use denoc::design::{simplify, SimplifyRequest, SimplifyTarget};
+    /// # let robot = denoc::model::bundled("planar-2r").unwrap();
+    /// # let run = |t| simplify(&robot, &SimplifyRequest::new(t)).unwrap();
+    /// assert!(run(SimplifyTarget::CONSTANT).is_feasible());
+    /// assert!(!run(SimplifyTarget::DECOUPLED).is_feasible());
+    /// ```
     pub fn is_feasible(&self) -> bool {
         matches!(self.outcome, Outcome::Feasible { .. })
     }
     /// The design, when feasible.
+    /// ```
+    /// # use denoc::design::{simplify, SimplifyRequest, SimplifyTarget};
+    /// # let robot = denoc::model::bundled("planar-2r").unwrap();
+    /// # let run = |t| simplify(&robot, &SimplifyRequest::new(t)).unwrap();
+    /// let design = run(SimplifyTarget::CONSTANT).design().unwrap().clone();
+    /// assert!(design.verification.passed && design.added_mass > 0.0);
+    /// ```
     pub fn design(&self) -> Option<&Redesign> {
         match &self.outcome {
             Outcome::Feasible { design } => Some(design),
@@ -224,10 +238,24 @@ impl SimplifyReport {
         }
     }
     /// The redesigned arm (every joint), when feasible.
+    /// ```
+    /// # use denoc::design::{simplify, SimplifyRequest, SimplifyTarget};
+    /// # let robot = denoc::model::bundled("planar-2r").unwrap();
+    /// # let run = |t| simplify(&robot, &SimplifyRequest::new(t)).unwrap();
+    /// assert_eq!(run(SimplifyTarget::CONSTANT).robot().unwrap().name(), "planar-2r-constant");
+    /// ```
     pub fn robot(&self) -> Option<&Robot> {
         self.design().map(|d| &d.robot)
     }
     /// Why the target is infeasible (empty when feasible).
+    /// ```
+    /// # use denoc::design::{simplify, SimplifyRequest, SimplifyTarget};
+    /// # let robot = denoc::model::bundled("planar-2r").unwrap();
+    /// # let run = |t| simplify(&robot, &SimplifyRequest::new(t)).unwrap();
+    /// use denoc::design::Reason;
+    /// let r = run(SimplifyTarget::DECOUPLED);
+    /// assert_eq!(r.reasons()[0], Reason::ParallelAxes { joints: (0, 1), links: (1, 1) });
+    /// ```
     pub fn reasons(&self) -> &[Reason] {
         match &self.outcome {
             Outcome::Infeasible { reasons, .. } => reasons,
@@ -235,10 +263,25 @@ impl SimplifyReport {
         }
     }
     /// The reasons as one text (`; `-separated), when infeasible.
+    /// ```
+    /// # use denoc::design::{simplify, SimplifyRequest, SimplifyTarget};
+    /// # let robot = denoc::model::bundled("planar-2r").unwrap();
+    /// # let run = |t| simplify(&robot, &SimplifyRequest::new(t)).unwrap();
+    /// let text = run(SimplifyTarget::DECOUPLED).reason().unwrap();
+    /// assert!(text.starts_with("joints 1 and 2 have parallel axes"));
+    /// assert_eq!(run(SimplifyTarget::CONSTANT).reason(), None);
+    /// ```
     pub fn reason(&self) -> Option<String> {
         (!self.is_feasible()).then(|| joined(self.reasons()))
     }
     /// What is achievable instead (empty when feasible).
+    /// ```
+    /// # use denoc::design::{simplify, SimplifyRequest, SimplifyTarget};
+    /// # let robot = denoc::model::bundled("planar-2r").unwrap();
+    /// # let run = |t| simplify(&robot, &SimplifyRequest::new(t)).unwrap();
+    /// let r = run(SimplifyTarget::DECOUPLED);
+    /// assert_eq!(r.alternatives()[0].coordinates(), ["φ2 = θ1 + θ2"]);
+    /// ```
     pub fn alternatives(&self) -> &[Alternative] {
         match &self.outcome {
             Outcome::Infeasible { alternatives, .. } => alternatives,
@@ -246,6 +289,13 @@ impl SimplifyReport {
         }
     }
     /// Links forced degenerate, 0-based (empty when feasible).
+    /// ```
+    /// # use denoc::design::{simplify, SimplifyRequest, SimplifyTarget};
+    /// # let robot = denoc::model::bundled("planar-2r").unwrap();
+    /// # let run = |t| simplify(&robot, &SimplifyRequest::new(t)).unwrap();
+    /// // decoupling the planar 2R would leave link 2 without mass
+    /// assert_eq!(run(SimplifyTarget::DECOUPLED).forced_degenerate(), [1]);
+    /// ```
     pub fn forced_degenerate(&self) -> &[usize] {
         match &self.outcome {
             Outcome::Infeasible { forced_degenerate, .. } => forced_degenerate,

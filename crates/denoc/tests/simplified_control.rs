@@ -14,8 +14,8 @@ const SAME_RESPONSE: f64 = 1e-6;
 fn simplified_fig3_step_response_is_the_same_at_10_configurations() {
     let original = model::bundled("saha2006-fig3").unwrap();
     let report = simplify(&original, &SimplifyRequest::new(SimplifyTarget::CONSTANT)).unwrap();
-    assert!(report.feasible, "{:?}", report.reason);
-    let simplified = report.robot.expect("a feasible report carries the arm");
+    assert!(report.is_feasible(), "{:?}", report.reason());
+    let simplified = report.robot().expect("a feasible report carries the arm").clone();
     // the same gains for both arms, from the original's mean GIM diagonal
     let gains = PdGains::from_inertia(&mean_gim_diagonal(&original, 500, 1).unwrap(), 10.0, 1.0).unwrap();
     let configurations = sample_configurations(&original, 10, 0.2, 7);

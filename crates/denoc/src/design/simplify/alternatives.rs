@@ -116,11 +116,9 @@ pub enum LumpedResult {
 impl Alternative {
     /// The request that asks for it, when it is a different request.
     /// ```
-    /// # use denoc::design::{simplify, SimplifyRequest, SimplifyTarget};
-    /// # let robot = denoc::model::bundled("planar-2r").unwrap();
-    /// # let r = simplify(&robot, &SimplifyRequest::new(SimplifyTarget::DECOUPLED)).unwrap();
+    /// # use denoc::design::{simplify, SimplifyRequest as Q, SimplifyTarget as T}; let robot = denoc::model::bundled("planar-2r").unwrap();
     /// // planar 2R, decoupled: the coordinate change of its constant design
-    /// let a = &r.alternatives()[0];
+    /// let a = &simplify(&robot, &Q::new(T::DECOUPLED)).unwrap().alternatives()[0].clone();
     /// // the constant design needs no free mode: nothing else to ask for
     /// assert!(a.request().is_none());
     /// ```
@@ -133,11 +131,9 @@ impl Alternative {
     }
     /// The constant GIM of that design, when it has one.
     /// ```
-    /// # use denoc::design::{simplify, SimplifyRequest, SimplifyTarget};
-    /// # let robot = denoc::model::bundled("planar-2r").unwrap();
-    /// # let r = simplify(&robot, &SimplifyRequest::new(SimplifyTarget::DECOUPLED)).unwrap();
+    /// # use denoc::design::{simplify, SimplifyRequest as Q, SimplifyTarget as T}; let robot = denoc::model::bundled("planar-2r").unwrap();
     /// // planar 2R, decoupled: the coordinate change of its constant design
-    /// let a = &r.alternatives()[0];
+    /// let a = &simplify(&robot, &Q::new(T::DECOUPLED)).unwrap().alternatives()[0].clone();
     /// let gim = a.gim().unwrap();
     /// assert!((gim[(1, 0)] - gim[(1, 1)]).abs() < 1e-9 * gim[(1, 1)]); // i21 = i22: parallel axes
     /// ```
@@ -150,11 +146,9 @@ impl Alternative {
     }
     /// Its `U D Uᵀ` factors (coordinate changes).
     /// ```
-    /// # use denoc::design::{simplify, SimplifyRequest, SimplifyTarget};
-    /// # let robot = denoc::model::bundled("planar-2r").unwrap();
-    /// # let r = simplify(&robot, &SimplifyRequest::new(SimplifyTarget::DECOUPLED)).unwrap();
+    /// # use denoc::design::{simplify, SimplifyRequest as Q, SimplifyTarget as T}; let robot = denoc::model::bundled("planar-2r").unwrap();
     /// // planar 2R, decoupled: the coordinate change of its constant design
-    /// let a = &r.alternatives()[0];
+    /// let a = &simplify(&robot, &Q::new(T::DECOUPLED)).unwrap().alternatives()[0].clone();
     /// let f = a.factors().unwrap();
     /// assert!((f.u[(0, 1)] - 1.0).abs() < 1e-9 && f.d.iter().all(|&d| d > 0.0));
     /// ```
@@ -166,11 +160,9 @@ impl Alternative {
     }
     /// The new coordinates (coordinate changes).
     /// ```
-    /// # use denoc::design::{simplify, SimplifyRequest, SimplifyTarget};
-    /// # let robot = denoc::model::bundled("planar-2r").unwrap();
-    /// # let r = simplify(&robot, &SimplifyRequest::new(SimplifyTarget::DECOUPLED)).unwrap();
+    /// # use denoc::design::{simplify, SimplifyRequest as Q, SimplifyTarget as T}; let robot = denoc::model::bundled("planar-2r").unwrap();
     /// // planar 2R, decoupled: the coordinate change of its constant design
-    /// let a = &r.alternatives()[0];
+    /// let a = &simplify(&robot, &Q::new(T::DECOUPLED)).unwrap().alternatives()[0].clone();
     /// assert_eq!(a.coordinates(), ["φ2 = θ1 + θ2"]);
     /// ```
     pub fn coordinates(&self) -> &[String] {
@@ -181,11 +173,9 @@ impl Alternative {
     }
     /// The mechanical meaning (coordinate changes).
     /// ```
-    /// # use denoc::design::{simplify, SimplifyRequest, SimplifyTarget};
-    /// # let robot = denoc::model::bundled("planar-2r").unwrap();
-    /// # let r = simplify(&robot, &SimplifyRequest::new(SimplifyTarget::DECOUPLED)).unwrap();
+    /// # use denoc::design::{simplify, SimplifyRequest as Q, SimplifyTarget as T}; let robot = denoc::model::bundled("planar-2r").unwrap();
     /// // planar 2R, decoupled: the coordinate change of its constant design
-    /// let a = &r.alternatives()[0];
+    /// let a = &simplify(&robot, &Q::new(T::DECOUPLED)).unwrap().alternatives()[0].clone();
     /// assert!(a.meaning()[0].contains("absolute angle θ1+θ2"));
     /// ```
     pub fn meaning(&self) -> &[String] {
@@ -197,11 +187,9 @@ impl Alternative {
     /// Verified off-diagonal size: in the new coordinates (coordinate changes), or of the
     /// nearest design (decoupled targets).
     /// ```
-    /// # use denoc::design::{simplify, SimplifyRequest, SimplifyTarget};
-    /// # let robot = denoc::model::bundled("planar-2r").unwrap();
-    /// # let r = simplify(&robot, &SimplifyRequest::new(SimplifyTarget::DECOUPLED)).unwrap();
+    /// # use denoc::design::{simplify, SimplifyRequest as Q, SimplifyTarget as T}; let robot = denoc::model::bundled("planar-2r").unwrap();
     /// // planar 2R, decoupled: the coordinate change of its constant design
-    /// let a = &r.alternatives()[0];
+    /// let a = &simplify(&robot, &Q::new(T::DECOUPLED)).unwrap().alternatives()[0].clone();
     /// assert!(a.max_off_diagonal().unwrap() <= 1e-9);
     /// ```
     pub fn max_off_diagonal(&self) -> Option<f64> {
@@ -213,11 +201,9 @@ impl Alternative {
     }
     /// Verified GIM variation of that design (relative).
     /// ```
-    /// # use denoc::design::{simplify, SimplifyRequest, SimplifyTarget};
-    /// # let robot = denoc::model::bundled("planar-2r").unwrap();
-    /// # let r = simplify(&robot, &SimplifyRequest::new(SimplifyTarget::DECOUPLED)).unwrap();
+    /// # use denoc::design::{simplify, SimplifyRequest as Q, SimplifyTarget as T}; let robot = denoc::model::bundled("planar-2r").unwrap();
     /// // planar 2R, decoupled: the coordinate change of its constant design
-    /// let a = &r.alternatives()[0];
+    /// let a = &simplify(&robot, &Q::new(T::DECOUPLED)).unwrap().alternatives()[0].clone();
     /// assert!(a.max_variation().unwrap() <= 1e-9);
     /// ```
     pub fn max_variation(&self) -> Option<f64> {
@@ -232,11 +218,9 @@ impl Alternative {
     }
     /// The elements that still vary at the nearest design, largest first.
     /// ```
-    /// # use denoc::design::{simplify, SimplifyRequest, SimplifyTarget};
-    /// # let robot = denoc::model::bundled("planar-2r").unwrap();
-    /// # let r = simplify(&robot, &SimplifyRequest::new(SimplifyTarget::DECOUPLED)).unwrap();
+    /// # use denoc::design::{simplify, SimplifyRequest as Q, SimplifyTarget as T}; let robot = denoc::model::bundled("planar-2r").unwrap();
     /// // planar 2R, decoupled: the coordinate change of its constant design
-    /// let a = &r.alternatives()[0];
+    /// let a = &simplify(&robot, &Q::new(T::DECOUPLED)).unwrap().alternatives()[0].clone();
     /// assert!(a.varying_elements().is_empty()); // only the nearest design lists them
     /// ```
     pub fn varying_elements(&self) -> &[((usize, usize), f64)] {
@@ -249,11 +233,9 @@ impl Alternative {
     /// verification, a coordinate change diagonalized the GIM at random configurations, the
     /// nearest design's residual variation was measured.
     /// ```
-    /// # use denoc::design::{simplify, SimplifyRequest, SimplifyTarget};
-    /// # let robot = denoc::model::bundled("planar-2r").unwrap();
-    /// # let r = simplify(&robot, &SimplifyRequest::new(SimplifyTarget::DECOUPLED)).unwrap();
+    /// # use denoc::design::{simplify, SimplifyRequest as Q, SimplifyTarget as T}; let robot = denoc::model::bundled("planar-2r").unwrap();
     /// // planar 2R, decoupled: the coordinate change of its constant design
-    /// let a = &r.alternatives()[0];
+    /// let a = &simplify(&robot, &Q::new(T::DECOUPLED)).unwrap().alternatives()[0].clone();
     /// assert!(a.verified());
     /// ```
     pub fn verified(&self) -> bool {
@@ -267,11 +249,9 @@ impl Alternative {
     /// The kind, as serialized: `free_mode`, `coordinate_change`, `no_constant_gim`,
     /// `lumped`, `nearest`.
     /// ```
-    /// # use denoc::design::{simplify, SimplifyRequest, SimplifyTarget};
-    /// # let robot = denoc::model::bundled("planar-2r").unwrap();
-    /// # let r = simplify(&robot, &SimplifyRequest::new(SimplifyTarget::DECOUPLED)).unwrap();
+    /// # use denoc::design::{simplify, SimplifyRequest as Q, SimplifyTarget as T}; let robot = denoc::model::bundled("planar-2r").unwrap();
     /// // planar 2R, decoupled: the coordinate change of its constant design
-    /// let a = &r.alternatives()[0];
+    /// let a = &simplify(&robot, &Q::new(T::DECOUPLED)).unwrap().alternatives()[0].clone();
     /// assert_eq!(a.kind(), "coordinate_change");
     /// assert!(a.to_string().starts_with("make the GIM constant"));
     /// ```

@@ -57,7 +57,10 @@ fn fig3_decoupled_is_infeasible_with_exit_1_and_the_alternative() {
     assert_eq!(j["feasible"], false);
     assert!(j["reason"].as_str().unwrap().contains("parallel axes"));
     assert!(j["gim"].is_null() && j["output"].is_null());
+    assert_eq!(j["reasons"][0], serde_json::json!({"kind": "parallel_axes", "joints": [2, 3], "links": [3, 3]}));
     let alt = &j["alternatives"][0];
+    assert_eq!(alt["kind"], "coordinate_change");
+    assert!(alt["request"].is_null() && alt["options"].is_null(), "{alt}");
     assert_eq!(alt["coordinates"][0], "φ3 = θ2 + θ3");
     assert!(alt["max_off_diagonal"].as_f64().unwrap() <= VARIATION);
 }

@@ -456,7 +456,7 @@ pub fn run(robot: &Robot, args: &SimplifyArgs) -> anyhow::Result<bool> {
         written = Some(path.display().to_string());
     }
     if args.json {
-        println!("{}", serde_json::to_string(&to_json(robot, &report, written.as_deref())?)?);
+        println!("{}", serde_json::to_string(&to_json(&report, written.as_deref())?)?);
     } else {
         print!("{}", render(robot, &args.model, &report, written.as_deref(), args.out.as_deref()));
     }
@@ -539,9 +539,8 @@ pub(super) fn options_text(request: &AlternativeRequest) -> String {
 /// The `--json` object: the library's ([`SimplifyReport::to_json`], keys in docs/design.md)
 /// with what only the command knows: `output` (the file written) and, per alternative,
 /// `options` (the flags that ask for it).
-fn to_json(robot: &Robot, r: &SimplifyReport, output: Option<&str>) -> anyhow::Result<Value> {
+fn to_json(r: &SimplifyReport, output: Option<&str>) -> anyhow::Result<Value> {
     let mut j = r.to_json()?;
-    debug_assert_eq!(j["model"], robot.name());
     if let Some(alternatives) = j.get_mut("alternatives").and_then(Value::as_array_mut) {
         for (shown, a) in alternatives.iter_mut().zip(r.alternatives()) {
             shown["options"] = a.request().map(options_text).into();

@@ -191,20 +191,10 @@ fn search(work: &Robot, request: &SimplifyRequest, scope: &Scope) -> Result<Sear
         a.nrows(),
         std::iter::repeat(0.0).take(target_rows.nrows()).chain(rule_b.iter().copied()),
     );
-    let length = verify::arm_length_scale(work);
     let mut log = Vec::new();
     let mut evidence = Evidence::default();
     for mode in [DesignMode::GainOnly, DesignMode::Free] {
-        let mut problem = DesignProblem::new(a.clone(), b.clone(), pi0.clone())?;
-        for (k, link) in problem.links.iter_mut().enumerate() {
-            link.name = work.links()[k].name.clone();
-            let rule = request.links.iter().rev().find(|r| r.link == k).cloned().unwrap_or_else(|| LinkRule::new(k));
-            request::apply_rule(link, &rule);
-            if (mode == DesignMode::GainOnly || rule.counter_masses_only) && !rule.is_fixed() {
-                link.gain_only = true;
-                link.added_reach = Some(request.reach_factor * link.scale.length.max(length));
-            }
-        }
+        let problem = design_problem(work, request, DesignProblem::new(a.clone(), b.clone(), pi0.clone())?, mode);
         let sol = solve(&problem, &request.solver)?;
         log.push(format!("{mode}: {}", sol.explain()));
         if sol.status != Status::Converged || request.allow_free || mode == DesignMode::GainOnly {
@@ -217,16 +207,7 @@ fn search(work: &Robot, request: &SimplifyRequest, scope: &Scope) -> Result<Sear
             evidence.nearest = Some(sol.pi_realizable.clone());
             continue;
         }
-        // parameters held fixed are restored exactly (the solver's round trip through its
-        // scaled coordinates changes them by rounding)
-        let mut pi = sol.pi.clone();
-        for (k, link) in problem.links.iter().enumerate() {
-            for (p, &fixed) in link.fixed.iter().enumerate() {
-                if fixed {
-                    pi[10 * k + p] = pi0[10 * k + p];
-                }
-            }
-        }
+        let pi = restore_fixed(&problem, &sol.pi, &pi0);
         let Ok(new_work) = robot_with_parameters(work, &pi) else {
             log.push(format!("{mode}: the design does not compile as a model"));
             continue;
@@ -255,6 +236,42 @@ fn search(work: &Robot, request: &SimplifyRequest, scope: &Scope) -> Result<Sear
         ));
     }
     Ok(Search { found: None, evidence, log })
+}
+
+/// The solver's problem in one mode: each link's rule applied, and in the gain-only mode (or
+/// for links marked counter-masses-only) the link only gains material within the reach
+/// `reach_factor · max(ℓ_k, L)`.
+fn design_problem(
+    work: &Robot,
+    request: &SimplifyRequest,
+    mut problem: DesignProblem,
+    mode: DesignMode,
+) -> DesignProblem {
+    let length = verify::arm_length_scale(work);
+    for (k, link) in problem.links.iter_mut().enumerate() {
+        link.name = work.links()[k].name.clone();
+        let rule = request.links.iter().rev().find(|r| r.link == k).cloned().unwrap_or_else(|| LinkRule::new(k));
+        request::apply_rule(link, &rule);
+        if (mode == DesignMode::GainOnly || rule.counter_masses_only) && !rule.is_fixed() {
+            link.gain_only = true;
+            link.added_reach = Some(request.reach_factor * link.scale.length.max(length));
+        }
+    }
+    problem
+}
+
+/// The solver's parameters with those held fixed restored exactly (its round trip through
+/// its scaled coordinates changes them by rounding).
+fn restore_fixed(problem: &DesignProblem, pi: &DVector<f64>, pi0: &DVector<f64>) -> DVector<f64> {
+    let mut pi = pi.clone();
+    for (k, link) in problem.links.iter().enumerate() {
+        for (p, &fixed) in link.fixed.iter().enumerate() {
+            if fixed {
+                pi[10 * k + p] = pi0[10 * k + p];
+            }
+        }
+    }
+    pi
 }
 
 /// The verified design carried over to the full arm (a lumped design's change added to

@@ -115,3 +115,30 @@ fn numeric_run_on_a_symbolic_model_uses_its_defaults_and_set_values() {
     assert_eq!(element(&j, 3, 2)["class"], "constant");
     assert_eq!(element(&j, 2, 2)["class"], "constant");
 }
+
+#[test]
+fn symbolic_route_past_the_memory_limit_exits_2_naming_the_size_and_the_flag() {
+    let run = denoc(["analyze", "puma560", "--symbolic", "--max-memory", "1M"]).expect_code(2);
+    assert!(run.stderr.contains("bytes is more than the limit of 1048576 bytes"), "{}", run.stderr);
+    assert!(run.stderr.contains("--max-memory"), "{}", run.stderr);
+    assert!(run.stdout.is_empty(), "{}", run.stdout);
+    // a limit that fits: the same analysis runs
+    denoc(["analyze", "planar-2r", "--symbolic", "--max-memory", "512M"]).expect_code(0);
+    for bad in ["12X", "0", "-1G", "lots"] {
+        let run = denoc(["analyze", "planar-2r", "--symbolic", "--max-memory", bad]).expect_code(2);
+        assert!(run.stderr.contains("--max-memory"), "{bad}: {}", run.stderr);
+    }
+}
+
+#[test]
+fn arm_whose_dynamics_overflow_exits_2_naming_link_and_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("heavy.toml");
+    let text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/saha2006-fig3.toml")).unwrap();
+    assert!(text.contains("mass = 0.7252"));
+    std::fs::write(&path, text.replace("mass = 0.7252", "mass = 1e308")).unwrap();
+    let run = denoc(["analyze", path.to_str().unwrap()]).expect_code(2);
+    assert!(run.stderr.contains("mass") && run.stderr.contains("not physical"), "{}", run.stderr);
+    assert!(!run.stdout.contains("zero"), "{}", run.stdout);
+}

@@ -3,10 +3,11 @@
 //! (`anchors/pinocchio/README.md`, "Timing method").
 //!
 //! Method:
-//! * [`STATES`] = 64 random states are generated before any timing from a seeded ChaCha8
-//!   generator: q uniform within the joint limits when the model gives finite ones, else in
-//!   [−π, π]; q̇ and q̈ uniform in [−1, 1]; τ uniform in [−10, 10]. The timed loop cycles
-//!   through them, so no random number is drawn while timing.
+//! * [`STATES`] = 64 random states are generated before any timing: q by the crate's
+//!   configuration sampler ([`crate::model::sampling`], within the joint limits, [−π, π]
+//!   for a revolute joint without limits, [0, 0.1] m for a prismatic one), q̇ and q̈ uniform
+//!   in [−1, 1] and τ uniform in [−10, 10] from a second seeded ChaCha8 generator. The timed
+//!   loop cycles through them, so no random number is drawn while timing.
 //! * Every kernel is first run once on every state, so an error (e.g. a singular inertia)
 //!   is reported instead of timed.
 //! * Calibration: the number of calls N per batch starts at 1 and doubles until a batch
@@ -24,11 +25,11 @@
 //! and `coriolis` ([`dynamics::coriolis()`]).
 
 use crate::dynamics::{self, Workspace};
+use crate::model::sampling::{ConfigurationSampler, JointSpace};
 use crate::{Error, Result, Robot};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
-use std::f64::consts::PI;
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
@@ -120,7 +121,7 @@ impl BenchReport {
 /// Pre-generated random inputs, one entry per state.
 #[derive(Clone, Debug, PartialEq)]
 pub struct States {
-    /// Joint positions (within the limits when known, else in [−π, π]).
+    /// Joint positions ([`crate::model::sampling`], `JointSpace::Limits { margin: 0.0 }`).
     pub q: Vec<Vec<f64>>,
     /// Joint rates in [−1, 1].
     pub qd: Vec<Vec<f64>>,
@@ -139,25 +140,22 @@ pub struct States {
 /// assert!(s.q.iter().flatten().all(|q| q.abs() <= std::f64::consts::PI));
 /// ```
 pub fn random_states(robot: &Robot, count: usize, seed: u64) -> States {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let ranges: Vec<(f64, f64)> = robot
-        .joints()
-        .iter()
-        .map(|j| match j.limits {
-            Some(l) if l.lower.is_finite() && l.upper.is_finite() && l.lower <= l.upper => (l.lower, l.upper),
-            _ => (-PI, PI),
-        })
-        .collect();
+    let positions = ConfigurationSampler::new(robot, JointSpace::Limits { margin: 0.0 }, seed);
+    // the rates, accelerations and forces from their own stream (not the positions' numbers)
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ RATE_STREAM);
+    let n = robot.dof();
     let mut uniform = |lo: f64, hi: f64| lo + (hi - lo) * rng.gen::<f64>();
-    let mut s = States { q: Vec::new(), qd: Vec::new(), qdd: Vec::new(), tau: Vec::new() };
+    let mut s = States { q: positions.take(count).collect(), qd: Vec::new(), qdd: Vec::new(), tau: Vec::new() };
     for _ in 0..count {
-        s.q.push(ranges.iter().map(|&(lo, hi)| uniform(lo, hi)).collect());
-        s.qd.push(ranges.iter().map(|_| uniform(-1.0, 1.0)).collect());
-        s.qdd.push(ranges.iter().map(|_| uniform(-1.0, 1.0)).collect());
-        s.tau.push(ranges.iter().map(|_| uniform(-10.0, 10.0)).collect());
+        s.qd.push((0..n).map(|_| uniform(-1.0, 1.0)).collect());
+        s.qdd.push((0..n).map(|_| uniform(-1.0, 1.0)).collect());
+        s.tau.push((0..n).map(|_| uniform(-10.0, 10.0)).collect());
     }
     s
 }
+
+/// Mixed into the seed of the rates' generator.
+const RATE_STREAM: u64 = 0x9e37_79b9_7f4a_7c15;
 
 /// Time every kernel of [`KERNELS`] on `robot` (see the module documentation for the method).
 ///
@@ -293,7 +291,7 @@ mod tests {
         assert_eq!(a, random_states(&robot, STATES, 11));
         assert_ne!(a, random_states(&robot, STATES, 12));
         for (j, joint) in robot.joints().iter().enumerate() {
-            let (lo, hi) = joint.limits.map_or((-PI, PI), |l| (l.lower, l.upper));
+            let (lo, hi) = joint.sampling_range();
             assert!(a.q.iter().all(|q| (lo..=hi).contains(&q[j])));
         }
         assert!(a.qd.iter().chain(&a.qdd).flatten().all(|x| x.abs() <= 1.0));

@@ -44,7 +44,13 @@ impl NumberStyle {
 pub fn significant(x: f64, style: NumberStyle) -> String {
     fixed_point(x, style).unwrap_or_else(|| {
         if !x.is_finite() {
-            return if x.is_nan() { "NaN".into() } else if x > 0.0 { "inf".into() } else { "-inf".into() };
+            return if x.is_nan() {
+                "NaN".into()
+            } else if x > 0.0 {
+                "inf".into()
+            } else {
+                "-inf".into()
+            };
         }
         let prec = style.digits.clamp(1, 17) - 1;
         let s = format!("{x:.prec$e}");
@@ -98,7 +104,13 @@ pub fn round_trip(x: f64) -> String {
         return "0".into();
     }
     if !x.is_finite() {
-        return if x.is_nan() { "NaN".into() } else if x > 0.0 { "inf".into() } else { "-inf".into() };
+        return if x.is_nan() {
+            "NaN".into()
+        } else if x > 0.0 {
+            "inf".into()
+        } else {
+            "-inf".into()
+        };
     }
     let s = format!("{x:?}");
     s.strip_suffix(".0").map(str::to_string).unwrap_or(s)
@@ -186,11 +198,15 @@ mod tests {
     #[test]
     fn significant_matches_the_earlier_cli_and_page_formatters() {
         let t = NumberStyle::TERMINAL;
-        for (x, want) in [(1.0, "1"), (0.000123456, "0.000123456"), (1e-5, "1e-5"), (-2.5e6, "-2.5e6"), (999999.4, "999999")] {
+        for (x, want) in
+            [(1.0, "1"), (0.000123456, "0.000123456"), (1e-5, "1e-5"), (-2.5e6, "-2.5e6"), (999999.4, "999999")]
+        {
             assert_eq!(significant(x, t), want, "{x}");
         }
         let p = NumberStyle::PAGE;
-        for (x, want) in [(0.001, "0.001"), (12345.0, "12345"), (123456.0, "1.235e5"), (0.5, "0.5"), (-1.25e-4, "-1.25e-4")] {
+        for (x, want) in
+            [(0.001, "0.001"), (12345.0, "12345"), (123456.0, "1.235e5"), (0.5, "0.5"), (-1.25e-4, "-1.25e-4")]
+        {
             assert_eq!(significant(x, p), want, "{x}");
         }
         assert_eq!(significant(f64::NAN, t), "NaN");
@@ -200,8 +216,14 @@ mod tests {
     #[test]
     fn no_negative_zero_from_rounding() {
         // -4e-18 at 17 decimals rounds to "-0.00000000000000000"
-        assert_eq!(fixed_point(-4e-18, NumberStyle { digits: 1, fixed_min: 1e-30, fixed_max: 1.0 }).as_deref(), Some("0"));
-        assert_eq!(fixed_point(-0.00001, NumberStyle { digits: 1, fixed_min: 1e-9, fixed_max: 1.0 }).as_deref(), Some("-0.00001"));
+        assert_eq!(
+            fixed_point(-4e-18, NumberStyle { digits: 1, fixed_min: 1e-30, fixed_max: 1.0 }).as_deref(),
+            Some("0")
+        );
+        assert_eq!(
+            fixed_point(-0.00001, NumberStyle { digits: 1, fixed_min: 1e-9, fixed_max: 1.0 }).as_deref(),
+            Some("-0.00001")
+        );
     }
 
     #[test]

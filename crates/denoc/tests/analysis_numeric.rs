@@ -344,7 +344,10 @@ fn planar_2r_invariance_system() {
     // no element may depend on joint 2: the same two conditions
     let independent = invariance_system(&robot, &Target::IndependentOf { joints: vec![1] }).unwrap();
     assert_eq!(independent.involved(), vec!["h2x", "h2y"]);
-    assert!(invariance_system(&robot, &Target::IndependentOf { joints: vec![5] }).is_err());
+    assert!(matches!(
+        invariance_system(&robot, &Target::IndependentOf { joints: vec![5] }),
+        Err(denoc::Error::OutOfRange { what: "joint", index: 6, count: 2, .. })
+    ));
 }
 
 /// `A π_robot` must be the robot's own non-constant coefficients, row by row.
@@ -527,7 +530,57 @@ fn json_contract_of_analyze() {
 fn oversized_grid_is_refused_with_a_reason() {
     let robot = model::bundled("puma560").unwrap();
     let options = AnalyzeOptions { max_grid_points: 100, ..Default::default() };
-    let err = analyze(&robot, &options).unwrap_err().to_string();
-    assert!(err.contains("samples") && err.contains("limit 100"), "{err}");
-    assert!(analyze(&robot, &AnalyzeOptions { tolerance: -1.0, ..Default::default() }).is_err());
+    match analyze(&robot, &options) {
+        // column 0's grid: 5 angles for each of joints 2..6
+        Err(denoc::Error::TooLarge { unit: "grid points", size: 3125, limit: 100, .. }) => {}
+        other => panic!("{:?}", other.map(|a| a.dof)),
+    }
+    for tolerance in [-1.0, 0.0, f64::NAN, f64::INFINITY] {
+        assert!(matches!(
+            analyze(&robot, &AnalyzeOptions { tolerance, ..Default::default() }),
+            Err(denoc::Error::InvalidOption { ref what, .. }) if what == "analysis tolerance"
+        ));
+    }
+}
+
+/// An arm whose numbers overflow the dynamics is refused, naming the link and the field,
+/// instead of having every element called zero (issue 14).
+#[test]
+fn arm_whose_dynamics_overflow_is_refused_naming_link_and_field() {
+    let cases: [(&str, fn(&mut RobotSpec)); 3] = [
+        ("mass", |s| s.links[1].inertial.mass = 1e308),
+        ("com", |s| s.links[2].inertial.com = Vec3::new(1e200, 0.0, 0.0)),
+        ("inertia", |s| {
+            s.links[0].inertial.inertia = Sym3 { xx: 1e308, yy: 1e308, zz: 1e308, xy: 0.0, xz: 0.0, yz: 0.0 }
+        }),
+    ];
+    for (field, change) in cases {
+        let mut spec = model::bundled_spec("puma560").unwrap();
+        change(&mut spec);
+        let Ok(robot) = Robot::new(spec) else { continue };
+        match analyze(&robot, &AnalyzeOptions::default()) {
+            Err(denoc::Error::NotPhysical { what, .. }) => {
+                assert!(what.starts_with("link '") && what.ends_with(field), "{what}")
+            }
+            other => panic!("{field}: {:?}", other.map(|a| a.elements[0].value.class)),
+        }
+    }
+    // large but finite numbers are analysed: a 1e100 kg link
+    let mut spec = model::bundled_spec("puma560").unwrap();
+    spec.links[5].inertial.mass = 1e100;
+    let a = analyze(&Robot::new(spec).unwrap(), &AnalyzeOptions::default()).unwrap();
+    assert_eq!(a.element(0, 0).unwrap().value.class, ElementClass::Varying);
+}
+
+/// The one parallel-axes test and the analysis agree: PUMA's shoulder and elbow.
+#[test]
+fn parallel_axes_of_the_analysis_come_from_the_one_test() {
+    let robot = model::bundled("puma560").unwrap();
+    let a = analysis(&robot);
+    let pairs = denoc::analysis::parallel_axes(&robot).unwrap();
+    assert_eq!(a.parallel_axes.iter().map(|p| p.joints).collect::<Vec<_>>(), [[2, 3]]);
+    assert_eq!(pairs.iter().map(|p| [p.joints[0] + 1, p.joints[1] + 1]).collect::<Vec<_>>(), [[2, 3]]);
+    // its mean is the composite inertia about axis 3: the diagonal element's mean
+    let p = &a.parallel_axes[0];
+    assert!((p.element_mean - p.sign * p.diagonal_mean).abs() < 1e-12 * p.diagonal_mean);
 }

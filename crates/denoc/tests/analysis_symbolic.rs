@@ -2,6 +2,7 @@
 //! conditions on the Fig. 3 arm (paper-notes §2, §4) and others, checked against the numeric
 //! route and by substituting parameters that meet the conditions.
 
+use denoc::analysis::symbolic::{estimate_size, DEFAULT_MAX_MEMORY_BYTES};
 use denoc::analysis::{analyze, analyze_symbolic, AnalyzeOptions, ElementClass, SymbolicAnalysis, SymbolicOptions};
 use denoc::dynamics::{self, Workspace};
 use denoc::model::{self, SymbolicModel};
@@ -13,7 +14,7 @@ const KERNEL_AGREEMENT: f64 = 1e-12;
 fn fig3(set: &[(&str, f64)]) -> (SymbolicModel, SymbolicAnalysis) {
     let model = SymbolicModel::load("saha2006-fig3-symbolic", &Default::default()).unwrap();
     let set = set.iter().map(|(n, v)| (n.to_string(), *v)).collect();
-    let a = analyze_symbolic(&model, &SymbolicOptions { set }).unwrap();
+    let a = analyze_symbolic(&model, &SymbolicOptions { set, ..Default::default() }).unwrap();
     (model, a)
 }
 
@@ -188,11 +189,76 @@ fn planar_2r_with_symbolic_inertia_and_a_prismatic_arm() {
 }
 
 #[test]
-fn unknown_symbol_in_set_is_a_parse_error() {
+fn unknown_symbol_in_set_is_refused_with_the_known_names() {
     let model = SymbolicModel::load("saha2006-fig3-symbolic", &Default::default()).unwrap();
-    let err = analyze_symbolic(&model, &SymbolicOptions { set: vec![("a9".into(), 1.0)] }).unwrap_err();
-    assert!(matches!(err, denoc::Error::Parse { .. }), "{err}");
-    assert!(err.to_string().contains("'a9' is not a symbol"), "{err}");
+    let options = SymbolicOptions { set: vec![("a9".into(), 1.0)], ..Default::default() };
+    let err = analyze_symbolic(&model, &options).unwrap_err();
+    assert!(
+        matches!(&err, denoc::Error::UnknownSymbol { name, known } if name == "a9" && known.iter().any(|k| k == "a2")),
+        "{err:?}"
+    );
+    let options = SymbolicOptions { set: vec![("a2".into(), f64::NAN)], ..Default::default() };
+    assert!(matches!(analyze_symbolic(&model, &options), Err(denoc::Error::NonFinite { .. })));
+}
+
+/// The symbolic model of a bundled arm or a random chain with its inertial parameters symbolic.
+fn all_inertial_symbolic(robot: &denoc::Robot) -> SymbolicModel {
+    let mut m = SymbolicModel::from_robot(robot);
+    m.make_all_inertial_symbolic().unwrap();
+    m
+}
+
+#[test]
+fn size_estimate_bounds_the_terms_actually_computed() {
+    let chain = |n, seed| denoc::Robot::new(model::samples::random_chain(n, seed, 0.3)).unwrap();
+    let models = [
+        SymbolicModel::load("saha2006-fig3-symbolic", &Default::default()).unwrap(),
+        SymbolicModel::from_robot(&model::bundled("puma560").unwrap()),
+        all_inertial_symbolic(&model::bundled("puma560").unwrap()),
+        all_inertial_symbolic(&model::bundled("stanford").unwrap()),
+        all_inertial_symbolic(&chain(4, 1)),
+        all_inertial_symbolic(&chain(5, 2)),
+    ];
+    for m in &models {
+        let estimate = estimate_size(&m.robot);
+        let a = analyze_symbolic(m, &Default::default()).unwrap();
+        let largest = a.elements.iter().map(|e| e.poly.len()).max().unwrap() as u64;
+        let held: u64 = a.elements.iter().map(|e| e.poly.len() as u64).sum::<u64>()
+            + a.gravity.iter().map(|g| g.poly.len() as u64).sum::<u64>();
+        assert!(largest <= estimate.largest_element_terms, "{}: {largest} > {estimate:?}", m.robot.name());
+        assert!(held <= estimate.terms, "{}: {held} > {estimate:?}", m.robot.name());
+    }
+    // a generic chain fills much of the bound (1057 of its 2496 terms in the largest element when measured)
+    let m = all_inertial_symbolic(&chain(4, 1));
+    let a = analyze_symbolic(&m, &Default::default()).unwrap();
+    let largest = a.elements.iter().map(|e| e.poly.len()).max().unwrap() as u64;
+    assert!(3 * largest > estimate_size(&m.robot).largest_element_terms, "{largest}");
+}
+
+#[test]
+fn symbolic_problems_past_the_memory_limit_are_refused_before_computing() {
+    // 12 joints with symbolic inertial parameters: tens of gigabytes, refused at once
+    let chain = denoc::Robot::new(model::samples::random_chain(12, 3, 0.0)).unwrap();
+    let m = all_inertial_symbolic(&chain);
+    let estimate = estimate_size(&m.robot);
+    assert!(estimate.bytes > 16 << 30, "{estimate:?}");
+    match analyze_symbolic(&m, &Default::default()) {
+        Err(denoc::Error::TooLarge { unit: "bytes", size, limit, hint: Some(_), .. }) => {
+            assert_eq!((size, limit), (estimate.bytes, DEFAULT_MAX_MEMORY_BYTES))
+        }
+        other => panic!("{:?}", other.map(|a| a.dof)),
+    }
+    // the limit is an option: a small one refuses the PUMA, the default accepts it
+    let puma = all_inertial_symbolic(&model::bundled("puma560").unwrap());
+    let small = SymbolicOptions { max_memory_bytes: 1 << 20, ..Default::default() };
+    assert!(matches!(analyze_symbolic(&puma, &small), Err(denoc::Error::TooLarge { limit: 1048576, .. })));
+    // fixing symbols shrinks the problem: every mass centre and inertia of the 12-joint chain
+    // set to its value leaves 12 masses
+    let set: Vec<(String, f64)> =
+        m.symbols.iter().filter(|s| !s.name.starts_with('m')).map(|s| (s.name.clone(), s.default.unwrap())).collect();
+    let substituted =
+        m.robot.map(|p| set.iter().fold(p.clone(), |acc, (name, v)| acc.substitute_value(m.atom(name).unwrap(), *v)));
+    assert!(estimate_size(&substituted).bytes < estimate.bytes / 4);
 }
 
 #[test]

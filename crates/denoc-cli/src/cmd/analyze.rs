@@ -1,7 +1,8 @@
-//! `denoc analyze MODEL [--symbolic] [--json | --latex] [--set NAME=VALUE ...]`.
+//! `denoc analyze MODEL [--symbolic] [--json | --latex] [--set NAME=VALUE ...] [--max-memory SIZE]`.
 
 use crate::format::problem_line;
 use crate::MODEL_HELP;
+use denoc::analysis::symbolic::DEFAULT_MAX_MEMORY_BYTES;
 use denoc::analysis::{analyze, analyze_symbolic, AnalyzeOptions, SymbolicOptions};
 use denoc::model::{load_spec_with_values, parse_set, LoadOptions, SymbolicModel};
 use denoc::Robot;
@@ -24,6 +25,35 @@ pub struct AnalyzeArgs {
     /// Give a symbol a value (repeatable), e.g. --set a1=0
     #[arg(long = "set", value_name = "NAME=VALUE", value_parser = set_arg, allow_hyphen_values = true)]
     set: Vec<(String, f64)>,
+    /// Largest memory the symbolic route may need, estimated before it starts (e.g. 4G,
+    /// 500M; K, M, G, T are powers of 1024; default 2G)
+    #[arg(long, value_name = "SIZE", value_parser = memory_arg)]
+    max_memory: Option<u64>,
+}
+
+/// `4G`, `500M`, `64K`, `1T` or a plain number of bytes.
+fn memory_arg(text: &str) -> Result<u64, String> {
+    let t = text.trim();
+    let (digits, shift) = match t.char_indices().last() {
+        Some((i, c)) if c.is_ascii_alphabetic() => {
+            let shift = match c.to_ascii_uppercase() {
+                'K' => 10,
+                'M' => 20,
+                'G' => 30,
+                'T' => 40,
+                'B' => 0,
+                _ => return Err(format!("'{text}': the unit must be K, M, G or T (powers of 1024)")),
+            };
+            (&t[..i], shift)
+        }
+        _ => (t, 0),
+    };
+    let value: f64 = digits.trim().parse().map_err(|_| format!("'{text}' is not a size such as 4G or 500M"))?;
+    let bytes = value * (1u64 << shift) as f64;
+    if !(bytes.is_finite() && bytes >= 1.0 && bytes < u64::MAX as f64) {
+        return Err(format!("'{text}' is not a size between 1 byte and 16 EiB"));
+    }
+    Ok(bytes as u64)
 }
 
 fn set_arg(text: &str) -> Result<(String, f64), String> {
@@ -47,7 +77,11 @@ pub fn run(args: &AnalyzeArgs, tip: Option<&str>) -> anyhow::Result<bool> {
         if model.missing().is_empty() {
             warn(&model.substitute(&args.set)?);
         }
-        let a = analyze_symbolic(&model, &SymbolicOptions { set: args.set.clone() })?;
+        let options = SymbolicOptions {
+            set: args.set.clone(),
+            max_memory_bytes: args.max_memory.unwrap_or(DEFAULT_MAX_MEMORY_BYTES),
+        };
+        let a = analyze_symbolic(&model, &options).map_err(with_flags)?;
         if args.json {
             println!("{}", serde_json::to_string_pretty(&a.to_json())?);
         } else if args.latex {
@@ -60,7 +94,7 @@ pub fn run(args: &AnalyzeArgs, tip: Option<&str>) -> anyhow::Result<bool> {
     let spec = load_spec_with_values(&args.model, &options, &args.set)?;
     let robot = Robot::new(spec)?;
     warn(&robot);
-    let a = analyze(&robot, &AnalyzeOptions { conditions: true, ..Default::default() })?;
+    let a = analyze(&robot, &AnalyzeOptions { conditions: true, ..Default::default() }).map_err(with_flags)?;
     if args.json {
         println!("{}", a.to_json()?);
     } else {
@@ -73,5 +107,23 @@ pub fn run(args: &AnalyzeArgs, tip: Option<&str>) -> anyhow::Result<bool> {
 fn warn(robot: &Robot) {
     for w in robot.warnings() {
         eprintln!("{}", problem_line(robot.source(), w));
+    }
+}
+
+/// The library's error with the flags that address it.
+fn with_flags(e: denoc::Error) -> anyhow::Error {
+    use denoc::Error;
+    let advice = match &e {
+        Error::TooLarge { unit: "bytes", .. } => {
+            Some("pass --max-memory SIZE (e.g. --max-memory 8G) to allow more, or --set NAME=VALUE to fix symbols")
+        }
+        Error::TooLarge { unit: "grid points", .. } => Some("use --symbolic for the exact route"),
+        Error::UnknownSymbol { .. } => Some("check the names given to --set"),
+        Error::NonFinite { .. } => Some("check the values given to --set"),
+        _ => None,
+    };
+    match advice {
+        Some(a) => anyhow::anyhow!("{e} ({a})"),
+        None => e.into(),
     }
 }

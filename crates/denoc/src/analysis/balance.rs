@@ -43,7 +43,7 @@ pub struct BalanceSystem {
 /// The balance system of `joints` (0-based; empty means every joint).
 ///
 /// # Errors
-/// [`Error::Unsupported`] for a joint the arm does not have or a grid larger than the
+/// [`Error::OutOfRange`] for a joint the arm does not have, [`Error::TooLarge`] for a grid larger than the
 /// default limit of the numeric analysis.
 ///
 /// ```
@@ -60,10 +60,12 @@ pub fn balance_system(robot: &Robot, joints: &[usize]) -> Result<BalanceSystem> 
     let n = robot.dof();
     let joints: Vec<usize> = if joints.is_empty() { (0..n).collect() } else { joints.to_vec() };
     if let Some(&k) = joints.iter().find(|&&k| k >= n) {
-        return Err(Error::Unsupported(format!(
-            "balance target names joint {} (0-based {k}), but the arm has {n} joints",
-            k + 1
-        )));
+        return Err(Error::OutOfRange {
+            what: "joint",
+            index: k + 1,
+            count: n,
+            arm: format!("arm '{}'", robot.name()),
+        });
     }
     let options = AnalyzeOptions::default();
     let mut entries: BTreeMap<RowKey, Vec<(usize, f64)>> = BTreeMap::new();
@@ -165,7 +167,7 @@ pub struct ExactBounds {
 /// The exact-coefficient bounds of `robot`'s GIM and gravity (module documentation).
 ///
 /// # Errors
-/// [`Error::Unsupported`] for a grid larger than the default limit of the numeric analysis.
+/// [`Error::TooLarge`] for a grid larger than the default limit of the numeric analysis.
 ///
 /// ```
 /// let robot = denoc::model::bundled("planar-2r").unwrap();

@@ -388,9 +388,9 @@ pub(crate) struct Grid {
 }
 
 impl Grid {
-    /// Number of points of the grid over `axes`.
+    /// Number of points of the grid over `axes` (saturating at `usize::MAX`).
     pub fn size(axes: &[Axis]) -> usize {
-        axes.iter().map(Axis::len).product()
+        axes.iter().fold(1usize, |points, a| points.saturating_mul(a.len()))
     }
 
     /// A grid over `axes` for `outputs` functions, all samples zero.

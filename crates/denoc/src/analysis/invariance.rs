@@ -186,7 +186,7 @@ impl Target {
         }
     }
 
-    fn check(&self, n: usize) -> Result<()> {
+    fn check(&self, n: usize, arm: &str) -> Result<()> {
         let bad = |k: usize| k >= n;
         let wrong = match self {
             Target::Block { joints, .. } | Target::IndependentOf { joints } => joints.iter().copied().find(|&k| bad(k)),
@@ -194,10 +194,7 @@ impl Target {
             _ => None,
         };
         match wrong {
-            Some(k) => Err(Error::Unsupported(format!(
-                "invariance target names joint {} (0-based {k}), but the arm has {n} joints",
-                k + 1
-            ))),
+            Some(k) => Err(Error::OutOfRange { what: "joint", index: k + 1, count: n, arm: arm.to_string() }),
             None => Ok(()),
         }
     }
@@ -280,10 +277,10 @@ pub fn invariance_system(robot: &Robot, target: &Target) -> Result<InvarianceSys
 /// The invariance system with explicit tolerance and grid limit.
 ///
 /// # Errors
-/// [`Error::Unsupported`] for a target naming a joint the arm does not have, or a grid
+/// [`Error::OutOfRange`] for a target naming a joint the arm does not have, [`Error::TooLarge`] for a grid
 /// larger than `options.max_grid_points`.
 pub fn invariance_system_with(robot: &Robot, target: &Target, options: &AnalyzeOptions) -> Result<InvarianceSystem> {
-    target.check(robot.dof())?;
+    target.check(robot.dof(), &format!("arm '{}'", robot.name()))?;
     let regressor = Regressor::new(robot, options)?;
     Ok(regressor.system(target))
 }

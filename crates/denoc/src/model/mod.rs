@@ -8,6 +8,7 @@ pub mod dh;
 mod lump;
 mod robot;
 pub mod samples;
+pub mod sampling;
 pub mod symbolic_model;
 pub mod toml_format;
 pub mod urdf;

@@ -6,9 +6,8 @@
 //! swept along each of those joints; the last diagonal element i_{n−1,n−1} depends on none.
 
 use crate::dynamics::{self, Workspace};
+use crate::model::sampling::{ConfigurationSampler, JointSpace};
 use crate::{Error, Result, Robot};
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
 
 /// The range a joint is swept or sampled over: its limits, a revolute range clipped to
 /// [−π, π]; without limits [−π, π] (revolute) or [0, 0.1] m (prismatic). The same rule as
@@ -24,7 +23,9 @@ pub fn joint_range(robot: &Robot, joint: usize) -> (f64, f64) {
 }
 
 /// `count` configurations drawn uniformly (seeded, reproducible) from the joint ranges of
-/// [`joint_range`], shrunk by `margin` (a fraction of each range) at both ends.
+/// [`joint_range`], shrunk by `margin` (a fraction of each range) at both ends: the first
+/// `count` of [`crate::model::sampling::ConfigurationSampler`] over
+/// `JointSpace::Limits { margin }`.
 ///
 /// ```
 /// let robot = denoc::model::bundled("puma560").unwrap();
@@ -33,15 +34,7 @@ pub fn joint_range(robot: &Robot, joint: usize) -> (f64, f64) {
 /// assert_eq!(qs, denoc::report::sample_configurations(&robot, 10, 0.1, 3));
 /// ```
 pub fn sample_configurations(robot: &Robot, count: usize, margin: f64, seed: u64) -> Vec<Vec<f64>> {
-    let ranges: Vec<(f64, f64)> = (0..robot.dof())
-        .map(|j| {
-            let (lo, hi) = joint_range(robot, j);
-            let m = margin.clamp(0.0, 0.49) * (hi - lo);
-            (lo + m, hi - m)
-        })
-        .collect();
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    (0..count).map(|_| ranges.iter().map(|&(lo, hi)| lo + (hi - lo) * rng.gen::<f64>()).collect()).collect()
+    ConfigurationSampler::new(robot, JointSpace::Limits { margin }, seed).take(count).collect()
 }
 
 /// One element along one swept joint.

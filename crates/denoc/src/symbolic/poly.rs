@@ -615,7 +615,7 @@ impl Poly {
     /// joint atoms (and any other atom).
     ///
     /// # Errors
-    /// [`Error::Unsupported`] when a term has degree 2 or more in the given atoms.
+    /// [`Error::Degree`] when a term has degree 2 or more in the given atoms.
     ///
     /// ```
     /// use denoc::{symbolic::{Atom, Poly}, Scalar};
@@ -624,7 +624,8 @@ impl Poly {
     /// let lin = p.linear_in(&[m]).unwrap();
     /// assert_eq!(lin.coefficient(m), Poly::atom(c) + Poly::from_f64(3.0));
     /// assert_eq!(lin.rest, Poly::one());
-    /// assert!((p.clone() * Poly::atom(m)).linear_in(&[m]).is_err());
+    /// assert!(matches!((p.clone() * Poly::atom(m)).linear_in(&[m]),
+    ///     Err(denoc::Error::Degree { degree: 2, .. })));
     /// ```
     pub fn linear_in(&self, params: &[Atom]) -> Result<LinearForm> {
         let mut codes: Vec<u32> = params.iter().map(|a| a.code()).collect();
@@ -654,9 +655,11 @@ impl Poly {
                         factors: t.factors.to_vec(),
                         terms: vec![TermRecord { start: 0, len: t.factors.len() as u32, coef: *t.coef }],
                     });
-                    return Err(Error::Unsupported(format!(
-                        "the term {single} has degree {degree} in the chosen parameters; a linear decomposition needs degree 0 or 1 in every term"
-                    )));
+                    return Err(Error::Degree {
+                        term: single.to_string(),
+                        degree: degree as usize,
+                        needed: "a linear decomposition needs degree 0 or 1 in every term".to_string(),
+                    });
                 }
             }
         }

@@ -27,7 +27,7 @@ pub struct AnalyzeArgs {
     set: Vec<(String, f64)>,
     /// Largest memory the symbolic route may need, estimated before it starts (e.g. 4G,
     /// 500M; K, M, G, T are powers of 1024; default 2G)
-    #[arg(long, value_name = "SIZE", value_parser = memory_arg)]
+    #[arg(long, value_name = "SIZE", value_parser = memory_arg, allow_hyphen_values = true)]
     max_memory: Option<u64>,
 }
 

@@ -4,7 +4,7 @@
 //! Every GIM element is linear in the 10 standard parameters of each link,
 //! `π_k = (m, h_x, h_y, h_z, I_xx, I_yy, I_zz, I_xy, I_xz, I_yz)` with `h = m c` the first
 //! moment and `I` the inertia tensor about the link-frame origin — exactly, without 1/m
-//! (paper-notes §5). So are its Fourier coefficients, for fixed kinematics. Column (k, p) of
+//! (docs/theory.md). So are its Fourier coefficients, for fixed kinematics. Column (k, p) of
 //! the regressor is found by the same grid analysis as [`super::analyze`], run on the arm with
 //! every link massless except link k, which carries the unit parameter vector e_p; the arm is
 //! cut after link k (later joints do not move it). The first-moment columns use the

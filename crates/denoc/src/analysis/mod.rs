@@ -8,7 +8,7 @@
 //! Element (r, c), r ≥ c (0-based), of the GIM is `i_rc = p_rᵀ M̃_r A_rc p_c` (eq. 7). In the
 //! frame of link r, `p_r` is constant, the composite inertia `M̃_r` depends only on the joints
 //! after r (each through one congruence `Xᵀ M X`, so with degree ≤ 2) and the transported rate
-//! `A_rc p_c` only on joints c+1..=r (each through one factor, degree ≤ 1). So (paper-notes §5):
+//! `A_rc p_c` only on joints c+1..=r (each through one factor, degree ≤ 1). So (docs/theory.md):
 //!
 //! * `i_rc` does not depend on joints 0..=c — the GIM never depends on the first joint;
 //! * it has degree ≤ 1 in joints c+1..=r and degree ≤ 2 in joints r+1..n−1 — trigonometric
@@ -27,9 +27,11 @@
 //! Cost: one GIM evaluation per point of column 0's grid — 5^(n−1) for n revolute joints,
 //! 15 625 for a 7-joint arm — serves every column (column c's grid is a block of it), plus
 //! 3^n gravity evaluations. Arms whose grid exceeds [`AnalyzeOptions::max_grid_points`] are
-//! refused (use the symbolic route or analyse a sub-chain). A 7-joint URDF arm (Franka
-//! Panda, ~21 000 terms in all) took 67 ms in a release build on the project's 2-core machine
-//! with the other core busy, about half of it in the extremum search of the amplitudes.
+//! refused with [`crate::Error::TooLarge`] (use the symbolic route or analyse a sub-chain);
+//! so are arms whose numbers make the inertia or the weight overflow `f64`, naming the link
+//! and the field ([`crate::Error::NotPhysical`]), which would otherwise have every
+//! coefficient dropped as zero. About half the time goes to the extremum search of the
+//! amplitudes.
 //!
 //! # Amplitudes
 //! `max − min` over the joint space (see [`FunctionAnalysis::amplitude`]): exact for a function

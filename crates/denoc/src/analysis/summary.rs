@@ -147,7 +147,7 @@ pub struct Analysis {
     pub elements: Vec<ElementAnalysis>,
     /// True when every element is constant: then, and only then, the Coriolis and
     /// centrifugal terms vanish for all velocities (Christoffel identity
-    /// `Γ_ijk + Γ_jik = ∂_k M_ij`, paper-notes §1).
+    /// `Γ_ijk + Γ_jik = ∂_k M_ij`, docs/theory.md).
     pub coriolis_vanishes: bool,
     /// True when the gravity vector is identically zero (the arm is statically balanced).
     pub gravity_vanishes: bool,
@@ -180,7 +180,7 @@ impl Analysis {
         self.elements.get(r * (r + 1) / 2 + c)
     }
 
-    /// Serialize as the JSON object of `denoc analyze --json` (design.md §7).
+    /// Serialize as the JSON object of `denoc analyze --json`.
     ///
     /// # Errors
     /// Never in practice (serde_json failing on a plain struct); reported as

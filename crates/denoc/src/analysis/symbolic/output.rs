@@ -6,7 +6,7 @@ use serde_json::{json, Value};
 use std::fmt;
 
 impl SymbolicAnalysis {
-    /// The JSON object of `denoc analyze --symbolic --json` (design.md §7): `dof`,
+    /// The JSON object of `denoc analyze --symbolic --json`: `dof`,
     /// `elements` (row, col, class, depends_on, amplitude = null, expression, conditions,
     /// zero_conditions, and latex, fourier, mean, constant/zero condition objects, notes),
     /// `coriolis_vanishes`, `gravity_vanishes`, and `model`, `route`, `joints`,

@@ -153,7 +153,7 @@ impl TrigPoly {
                 (_, true) => out.push_str(" - "),
                 (_, false) => out.push_str(" + "),
             }
-            write_significant(&mut out, c.abs(), digits);
+            out.push_str(&format_significant(c.abs(), digits));
             if !t.is_constant() {
                 out.push('*');
                 write_basis(&mut out, &self.kinds, t);
@@ -212,37 +212,10 @@ fn write_basis(out: &mut String, kinds: &[JointKind], t: &Term) {
     }
 }
 
-/// `x` with `digits` significant digits, without trailing zeros (`0.5`, `1.23457e-7`).
+/// `x` with `digits` significant digits in [`crate::text::significant`]'s form,
+/// fixed-point for magnitudes in [1e-4, 1e7) (`0.5`, `1.23457e-7`).
 pub(crate) fn format_significant(x: f64, digits: usize) -> String {
-    let mut out = String::new();
-    write_significant(&mut out, x, digits);
-    out
-}
-
-/// Append [`format_significant`] of `x` to `out`.
-fn write_significant(out: &mut String, x: f64, digits: usize) {
-    if x == 0.0 || !x.is_finite() {
-        let _ = write!(out, "{x}");
-        return;
-    }
-    let digits = digits.max(1);
-    let exponent = x.abs().log10().floor() as i32;
-    let start = out.len();
-    if !(-4..=6).contains(&exponent) {
-        let _ = write!(out, "{:.*e}", digits - 1, x);
-        // trim zeros of the mantissa: "1.50000e-7" → "1.5e-7"
-        if let Some(e) = out[start..].find('e').map(|e| start + e) {
-            let mantissa = out[start..e].trim_end_matches('0').trim_end_matches('.').len();
-            out.replace_range(start + mantissa..e, "");
-        }
-        return;
-    }
-    let decimals = (digits as i32 - 1 - exponent).max(0) as usize;
-    let _ = write!(out, "{x:.decimals$}");
-    if out[start..].contains('.') {
-        let kept = out[start..].trim_end_matches('0').trim_end_matches('.').len();
-        out.truncate(start + kept);
-    }
+    crate::text::significant(x, crate::text::NumberStyle { digits, fixed_min: 1e-4, fixed_max: 1e7 })
 }
 
 /// Per-joint powers e^{i h q} and q^d at one configuration, for evaluating terms.

@@ -116,7 +116,7 @@ fn saha2006_fig3_classes_and_corrected_expressions() {
     assert!(!a.coriolis_vanishes);
 
     // corrected (14a, b): i33 = I3zz + m3 d3², i32 = I3zz + m3 (d3² + a2 d3 C3),
-    // i22 = I2zz + m2 d2² + I3zz + m3 (a2² + d3² + 2 a2 d3 C3)   (paper-notes §2)
+    // i22 = I2zz + m2 d2² + I3zz + m3 (a2² + d3² + 2 a2 d3 C3)   (docs/theory.md)
     let spec = model::bundled_spec("saha2006-fig3").unwrap();
     let dh = spec.dh.as_ref().unwrap();
     let (a2, a3) = (dh.rows[1].a, dh.rows[2].a);
@@ -146,7 +146,7 @@ fn saha2006_fig3_classes_and_corrected_expressions() {
     assert_eq!(a.gravity[2].value.depends_on, vec![2, 3]);
 }
 
-/// The structural bounds of paper-notes §5 on a term of element (r, c), 0-based.
+/// The structural bounds of docs/theory.md on a term of element (r, c), 0-based.
 fn within_bounds(kinds: &[JointKind], index: &[i32], r: usize, c: usize) -> bool {
     index.iter().enumerate().all(|(k, &h)| {
         let ok_kind = match kinds[k] {
@@ -396,7 +396,7 @@ fn invariance_system_is_consistent_with_the_analysis() {
 #[test]
 fn fig3_conditions_match_paper_notes() {
     // a1 = 0 in the bundled model, so the centre-of-mass condition on links 2+3 drops out;
-    // the others (paper-notes §4) appear in the compiled frames' standard parameters
+    // the others (docs/theory.md) appear in the compiled frames' standard parameters
     let robot = model::bundled("saha2006-fig3").unwrap();
     let a = analyze(&robot, &AnalyzeOptions { conditions: true, ..Default::default() }).unwrap();
     let i32 = a.element(2, 1).unwrap();
@@ -547,7 +547,8 @@ fn oversized_grid_is_refused_with_a_reason() {
 /// instead of having every element called zero (issue 14).
 #[test]
 fn arm_whose_dynamics_overflow_is_refused_naming_link_and_field() {
-    let cases: [(&str, fn(&mut RobotSpec)); 3] = [
+    type Change = fn(&mut RobotSpec);
+    let cases: [(&str, Change); 3] = [
         ("mass", |s| s.links[1].inertial.mass = 1e308),
         ("com", |s| s.links[2].inertial.com = Vec3::new(1e200, 0.0, 0.0)),
         ("inertia", |s| {
@@ -557,7 +558,7 @@ fn arm_whose_dynamics_overflow_is_refused_naming_link_and_field() {
     for (field, change) in cases {
         let mut spec = model::bundled_spec("puma560").unwrap();
         change(&mut spec);
-        let Ok(robot) = Robot::new(spec) else { continue };
+        let robot = Robot::new(spec).unwrap();
         match analyze(&robot, &AnalyzeOptions::default()) {
             Err(denoc::Error::NotPhysical { what, .. }) => {
                 assert!(what.starts_with("link '") && what.ends_with(field), "{what}")

@@ -1,5 +1,5 @@
 //! Symbolic analysis of the GIM (`denoc::analysis::symbolic`): exact classes, expressions and
-//! conditions on the Fig. 3 arm (paper-notes §2, §4) and others, checked against the numeric
+//! conditions on the Fig. 3 arm (docs/theory.md) and others, checked against the numeric
 //! route and by substituting parameters that meet the conditions.
 
 use denoc::analysis::symbolic::{estimate_size, DEFAULT_MAX_MEMORY_BYTES};
@@ -18,7 +18,7 @@ fn fig3(set: &[(&str, f64)]) -> (SymbolicModel, SymbolicAnalysis) {
     (model, a)
 }
 
-/// The paper's geometry (paper-notes §2): mass centres on the link x axes, diagonal central
+/// The paper's geometry (docs/theory.md): mass centres on the link x axes, diagonal central
 /// inertias, no shoulder offset.
 const PAPER_GEOMETRY: [(&str, f64); 11] = [
     ("a1", 0.0),

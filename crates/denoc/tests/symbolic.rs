@@ -209,7 +209,7 @@ fn check_against_f64(robot: &Robot, seed: u64) -> usize {
     let grav = dynamics::gravity_at(&sym, &mut ws, &pos).unwrap().to_vec();
     let n = robot.dof();
     // M_IJ (I ≤ J) does not depend on joints 1..I, has degree ≤ 1 in joints I+1..J and
-    // ≤ 2 in joints J+1..n (trigonometric or polynomial degree; paper-notes §5): exact
+    // ≤ 2 in joints J+1..n (trigonometric or polynomial degree; docs/theory.md): exact
     for i in 0..n {
         for j in 0..n {
             let (first, last) = (i.min(j), i.max(j));

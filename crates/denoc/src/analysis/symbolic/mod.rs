@@ -47,7 +47,10 @@ mod size;
 
 pub use conditions::{Clause, Conditions, Equation};
 pub use element::analyze_symbolic;
-pub use size::{estimate_size, SizeEstimate, BASE_BYTES, BYTES_PER_TERM, DEFAULT_MAX_MEMORY_BYTES};
+pub use size::{
+    estimate_size, SizeEstimate, BASE_BYTES, BYTES_GROWTH_PER_JOINT, BYTES_PER_TERM_AT_7_JOINTS,
+    DEFAULT_MAX_MEMORY_BYTES,
+};
 
 use super::ElementClass;
 use crate::symbolic::{AtomNames, Fourier, Poly};

@@ -26,10 +26,26 @@
 //! proportional to it.
 //!
 //! # Bytes
-//! `bytes = terms × BYTES_PER_TERM + BASE_BYTES`, calibrated against the peak resident
-//! memory of `denoc analyze --symbolic` (release build) on the bundled arms and random
-//! chains; the measurements are in `docs/benchmarks.md`. The term bound is tight for
-//! generic geometry (random chains) and loose for arms with many zero or parallel twists.
+//! `bytes = terms × BYTES_PER_TERM_AT_7_JOINTS × BYTES_GROWTH_PER_JOINT^(n−7) + BASE_BYTES`,
+//! calibrated against the peak resident memory (`/usr/bin/time -v`) of
+//! `denoc analyze MODEL --symbolic` in a release build, every inertial parameter symbolic:
+//!
+//! | arm          | n | term bound | estimate  | measured peak        |
+//! |--------------|---|------------|-----------|----------------------|
+//! | PUMA 560     | 6 |    987 228 |   249 MiB |   9.6 MiB            |
+//! | UR5          | 6 |    987 228 |   249 MiB |  12.9 MiB            |
+//! | Stanford     | 6 |    613 668 |   158 MiB |   7.7 MiB            |
+//! | Panda        | 7 |  4 928 432 | 1 813 MiB |  44.4 MiB            |
+//! | iiwa         | 7 |  4 928 432 | 1 813 MiB |   414 MiB            |
+//! | random chain | 6 |    987 228 |   249 MiB |   128 MiB            |
+//! | random chain | 7 |  4 928 432 | 1 813 MiB |   926 MiB            |
+//! | random chain | 8 | 24 590 864 |  13.2 GiB | ≥ 6.7 GiB (> 15 min) |
+//!
+//! (random chains: `crate::model::samples::random_chain(n, 1, 0.0)`). The estimate is an
+//! upper bound on every arm measured and within a factor 2 of the peak for generic geometry
+//! (random chains); arms with many zero or parallel twists use far less than the bound.
+//! Beyond 8 joints the growth is extrapolated: a 10-joint chain is estimated at 740 GiB, a
+//! 12-joint one at 41 TiB, and both are refused at once.
 
 use crate::spatial::JointKind;
 use crate::symbolic::{Monomial, Poly};
@@ -39,10 +55,16 @@ use std::collections::BTreeSet;
 /// Default largest estimated memory of a symbolic analysis (2 GiB).
 pub const DEFAULT_MAX_MEMORY_BYTES: u64 = 2 << 30;
 
-/// Bytes per bounded term: a term record with its exact coefficient (64 bytes) and its
-/// packed factors (8 bytes each), its multiple-angle twin and its share of the printed text
-/// forms, with the allocator's slack.
-pub const BYTES_PER_TERM: u64 = 400;
+/// Bytes per bounded term of a 7-joint arm. A term record with its coefficient takes 64
+/// bytes, its packed factors 8 bytes each; its multiple-angle twin, its share of the
+/// printed forms and of the conditions solver's work come on top, and the share grows with
+/// the number of joints by about [`BYTES_GROWTH_PER_JOINT`] (measured: 133, 192 and at least
+/// 285 bytes per bounded term on random 6-, 7- and 8-joint chains). This value is twice the
+/// measured 7-joint figure.
+pub const BYTES_PER_TERM_AT_7_JOINTS: f64 = 384.0;
+
+/// Factor by which the bytes per bounded term grow with each joint.
+pub const BYTES_GROWTH_PER_JOINT: f64 = 1.5;
 
 /// Memory of the program before the analysis starts (the binary, the model).
 pub const BASE_BYTES: u64 = 8 << 20;
@@ -55,7 +77,8 @@ pub struct SizeEstimate {
     /// Upper bound of the number of terms held at once: every GIM element, the composite
     /// inertias and the gravity vector.
     pub terms: u64,
-    /// Estimated peak memory, bytes (`terms × BYTES_PER_TERM + BASE_BYTES`).
+    /// Estimated peak memory, bytes
+    /// (`terms × BYTES_PER_TERM_AT_7_JOINTS × BYTES_GROWTH_PER_JOINT^(n−7) + BASE_BYTES`).
     pub bytes: u64,
 }
 
@@ -145,7 +168,8 @@ pub fn estimate_size(robot: &Robot<Poly>) -> SizeEstimate {
     SizeEstimate {
         largest_element_terms: saturate(largest),
         terms,
-        bytes: terms.saturating_mul(BYTES_PER_TERM).saturating_add(BASE_BYTES),
+        bytes: saturate(total * BYTES_PER_TERM_AT_7_JOINTS * BYTES_GROWTH_PER_JOINT.powi(n as i32 - 7))
+            .saturating_add(BASE_BYTES),
     }
 }
 

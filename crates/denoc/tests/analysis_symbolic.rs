@@ -248,6 +248,11 @@ fn symbolic_problems_past_the_memory_limit_are_refused_before_computing() {
         }
         other => panic!("{:?}", other.map(|a| a.dof)),
     }
+    // every bundled arm fits the default limit
+    for name in model::samples::names() {
+        let m = all_inertial_symbolic(&model::bundled(name).unwrap());
+        assert!(estimate_size(&m.robot).bytes < DEFAULT_MAX_MEMORY_BYTES, "{name}");
+    }
     // the limit is an option: a small one refuses the PUMA, the default accepts it
     let puma = all_inertial_symbolic(&model::bundled("puma560").unwrap());
     let small = SymbolicOptions { max_memory_bytes: 1 << 20, ..Default::default() };

@@ -39,7 +39,7 @@
 //! | iiwa         | 7 |  4 928 432 | 1 813 MiB |   414 MiB            |
 //! | random chain | 6 |    987 228 |   249 MiB |   128 MiB            |
 //! | random chain | 7 |  4 928 432 | 1 813 MiB |   926 MiB            |
-//! | random chain | 8 | 24 590 864 |  13.2 GiB | ≥ 6.7 GiB (> 15 min) |
+//! | random chain | 8 | 24 590 864 |  13.2 GiB | ≥ 6.7 GiB, unfinished |
 //!
 //! (random chains: `crate::model::samples::random_chain(n, 1, 0.0)`). The estimate is an
 //! upper bound on every arm measured and within a factor 2 of the peak for generic geometry

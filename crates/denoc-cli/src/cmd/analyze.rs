@@ -110,20 +110,25 @@ fn warn(robot: &Robot) {
     }
 }
 
-/// The library's error with the flags that address it.
+/// The library's error with the flags that address it (a size limit's hint in the
+/// library's terms is replaced by the flags that raise or avoid it).
 fn with_flags(e: denoc::Error) -> anyhow::Error {
     use denoc::Error;
-    let advice = match &e {
-        Error::TooLarge { unit: "bytes", .. } => {
-            Some("pass --max-memory SIZE (e.g. --max-memory 8G) to allow more, or --set NAME=VALUE to fix symbols")
-        }
-        Error::TooLarge { unit: "grid points", .. } => Some("use --symbolic for the exact route"),
-        Error::UnknownSymbol { .. } => Some("check the names given to --set"),
-        Error::NonFinite { .. } => Some("check the values given to --set"),
-        _ => None,
+    let limit = |what: &str, size: u64, limit: u64, unit: &str, advice: &str| {
+        anyhow::anyhow!("{what}: {size} {unit} is more than the limit of {limit} {unit}; {advice}")
     };
-    match advice {
-        Some(a) => anyhow::anyhow!("{e} ({a})"),
-        None => e.into(),
+    match &e {
+        Error::TooLarge { what, size, limit: l, unit: unit @ "bytes", .. } => limit(
+            what,
+            *size,
+            *l,
+            unit,
+            "pass --max-memory SIZE (e.g. --max-memory 8G) to allow more, give symbols values with --set NAME=VALUE, or analyse a sub-chain",
+        ),
+        Error::TooLarge { what, size, limit: l, unit: unit @ "grid points", .. } => {
+            limit(what, *size, *l, unit, "use --symbolic for the exact route, or analyse a sub-chain")
+        }
+        Error::UnknownSymbol { .. } => anyhow::anyhow!("{e} (check the names given to --set)"),
+        _ => e.into(),
     }
 }

@@ -139,7 +139,8 @@ impl ElementRange {
 /// over `samples` configurations drawn by [`sample_configurations`] (no margin) with `seed`.
 ///
 /// # Errors
-/// [`Error::Unsupported`] for zero samples.
+/// [`Error::Unsupported`] for zero samples, [`Error::TooLarge`] for more than
+/// [`crate::model::sampling::MAX_CONFIGURATIONS`].
 ///
 /// ```
 /// let robot = denoc::model::bundled("planar-2r").unwrap();
@@ -151,6 +152,7 @@ pub fn sampled_ranges(robot: &Robot, samples: usize, seed: u64) -> Result<Vec<El
     if samples == 0 {
         return Err(Error::Unsupported("the sampled GIM ranges need at least one configuration".into()));
     }
+    crate::model::sampling::check_count("sampled GIM ranges", samples)?;
     let n = robot.dof();
     let mut ranges: Vec<ElementRange> = (0..n)
         .flat_map(|r| (0..=r).map(move |c| ElementRange { row: r, col: c, min: f64::INFINITY, max: f64::NEG_INFINITY }))

@@ -81,9 +81,9 @@ pub struct ElementAnalysis {
     /// Class, dependence, amplitude and Fourier form.
     #[serde(flatten)]
     pub value: FunctionAnalysis,
-    /// Linear equations in the standard inertial parameters (see [`StandardParameter`]) that
+    /// Linear equations in the standard inertial parameters (see [`super::StandardParameter`]) that
     /// make the element constant, one independent equation per line; empty when the element
-    /// is already constant or when [`AnalyzeOptions::conditions`] is off. For the numeric
+    /// is already constant or when [`super::AnalyzeOptions::conditions`] is off. For the numeric
     /// route these are in the compiled link frames; the symbolic route states them in the
     /// model's named parameters.
     pub conditions: Vec<String>,
@@ -130,7 +130,7 @@ pub struct ParallelAxes {
     pub diagonal_mean: f64,
 }
 
-/// The numeric analysis of an arm's GIM and gravity vector ([`analyze`]).
+/// The numeric analysis of an arm's GIM and gravity vector ([`super::analyze`]).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Analysis {
     /// Model name.

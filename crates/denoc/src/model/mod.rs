@@ -11,6 +11,7 @@ mod lump;
 pub mod parameters;
 mod robot;
 pub mod samples;
+pub mod sampling;
 pub mod symbolic_model;
 pub mod toml_format;
 pub mod urdf;

@@ -49,7 +49,7 @@ pub const CONSTANT_RTOL: f64 = 1e-9;
 pub const MAX_SWEEP_POINTS: usize = 10_000;
 
 /// Most configurations sampled for the GIM element ranges.
-pub const MAX_RANGE_SAMPLES: usize = 1_000_000;
+pub const MAX_RANGE_SAMPLES: usize = crate::model::sampling::MAX_CONFIGURATIONS;
 
 /// Most configurations of the step-response test.
 pub const MAX_STEP_CONFIGURATIONS: usize = 1_000;

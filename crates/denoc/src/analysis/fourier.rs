@@ -11,7 +11,7 @@
 //! The result is a [`TrigPoly`] in the multiple-angle form
 //! `Σ c · Π_prismatic q_k^{d_k} · cos(Σ_revolute h_k q_k)` (or `sin`).
 
-use crate::dynamics::JointPosition;
+use crate::spatial::JointPosition;
 use crate::spatial::JointKind;
 use nalgebra::Complex;
 use serde::Serialize;

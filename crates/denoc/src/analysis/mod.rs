@@ -14,7 +14,7 @@
 //! * it has degree ≤ 1 in joints c+1..=r and degree ≤ 2 in joints r+1..n−1 — trigonometric
 //!   degree for revolute joints, polynomial degree in the displacement for prismatic ones.
 //!
-//! Column c of the GIM is therefore sampled by [`crate::dynamics::gim_at`] on the product grid
+//! Column c of the GIM is therefore sampled by [`crate::dynamics::gim_from_positions`] on the product grid
 //! of 5 equally spaced angles per revolute joint and the displacements {−1, 0, 1} m per
 //! prismatic joint among joints c+1..n−1, and a separable DFT / inverse-Vandermonde transform
 //! gives its coefficients exactly up to rounding (5 samples resolve harmonics −2..=2, 3 points a

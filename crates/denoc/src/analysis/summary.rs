@@ -4,7 +4,7 @@ use super::columns::Starts;
 use super::fourier::{self, TrigPoly};
 use super::{extrema, EXPRESSION_DIGITS};
 use crate::spatial::JointKind;
-use crate::{Error, Result};
+use crate::Result;
 use serde::Serialize;
 use std::fmt;
 

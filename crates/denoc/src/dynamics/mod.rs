@@ -41,14 +41,3 @@ pub use kinematics::{forward_kinematics, forward_kinematics_from_workspace, mass
 pub use matrix::{Gim, JointMatrix};
 pub use regularity::singular_everywhere;
 pub use workspace::{check_vector, Workspace};
-
-// The names before issue 14, for the modules still being renamed (analysis/, symbolic/).
-// To delete once they use the names above.
-#[doc(hidden)]
-pub use crate::spatial::JointPosition;
-#[doc(hidden)]
-pub use gim::gim_from_positions as gim_at;
-#[doc(hidden)]
-pub use gravity::gravity_from_positions as gravity_at;
-#[doc(hidden)]
-pub use kinematics::forward_kinematics_from_workspace as forward_kinematics_at_positions;

@@ -23,13 +23,13 @@ use std::fmt;
 /// inexact in floating point, so zero tests on its symbolic GIM go through this tolerance:
 ///
 /// ```
-/// use denoc::{dynamics::{self, JointPosition, Workspace}, model, symbolic::{Atom, Poly}, Scalar};
+/// use denoc::{dynamics::{self, Workspace}, spatial::JointPosition, model, symbolic::{Atom, Poly}, Scalar};
 /// let symbolic_gim = |name: &str, dof: usize, i: usize, j: usize| {
 ///     let robot = model::bundled(name).unwrap().map(|x| Poly::from_f64(*x));
 ///     let q: Vec<_> = (0..dof)
 ///         .map(|k| JointPosition::Angle { cos: Poly::atom(Atom::Cos(k)), sin: Poly::atom(Atom::Sin(k)) })
 ///         .collect();
-///     dynamics::gim_at(&robot, &mut Workspace::new(&robot), &q).unwrap().at(i, j).clone()
+///     dynamics::gim_from_positions(&robot, &mut Workspace::new(&robot), &q).unwrap().at(i, j).clone()
 /// };
 /// assert!(symbolic_gim("saha2006-fig3", 3, 2, 2).is_exact());
 /// assert!(!symbolic_gim("panda", 7, 6, 6).is_exact());

@@ -5,7 +5,7 @@
 //! Not a general computer-algebra system: [`Poly`] is a commutative ring ([`crate::Scalar`])
 //! kept canonical by the rule `S_i² → 1 − C_i²`, so that on the joint torus two equal
 //! functions have the same representation and [`Poly::is_zero`] is an exact test. Running
-//! [`crate::dynamics::gim_at`] on a `Robot<Poly>` gives every GIM element analytically.
+//! [`crate::dynamics::gim_from_positions`] on a `Robot<Poly>` gives every GIM element analytically.
 //!
 //! * Coefficients ([`Coefficient`]) are exact rationals in `i128` when every input was a
 //!   "short decimal" (at most 15 significant digits, e.g. `0.4318`, `9.81`, exact
@@ -22,11 +22,11 @@
 //! Joint indices are 0-based in code and print 1-based (`Atom::Cos(0)` is `C1`).
 //!
 //! ```
-//! use denoc::{dynamics::{self, JointPosition, Workspace}, model, symbolic::{Atom, AtomNames, Poly}, Scalar};
+//! use denoc::{dynamics::{self, Workspace}, spatial::JointPosition, model, symbolic::{Atom, AtomNames, Poly}, Scalar};
 //! let robot = model::bundled("planar-2r").unwrap().map(|x| Poly::from_f64(*x));
 //! let mut ws = Workspace::new(&robot);
 //! let q: Vec<_> = (0..2).map(|i| JointPosition::Angle { cos: Poly::atom(Atom::Cos(i)), sin: Poly::atom(Atom::Sin(i)) }).collect();
-//! let gim = dynamics::gim_at(&robot, &mut ws, &q).unwrap();
+//! let gim = dynamics::gim_from_positions(&robot, &mut ws, &q).unwrap();
 //! assert!(gim.at(1, 1).is_constant());
 //! assert_eq!(gim.at(0, 1).depends_on_joints().into_iter().collect::<Vec<_>>(), [1]);
 //! println!("{}", gim.at(0, 0).to_text(&AtomNames::new()));

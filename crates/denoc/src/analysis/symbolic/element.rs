@@ -96,9 +96,9 @@ pub fn analyze_symbolic(model: &SymbolicModel, options: &SymbolicOptions) -> Res
 
     let atoms = model.joint_atoms();
     let mut ws = Workspace::new(robot);
-    let gim = dynamics::gim_at(robot, &mut ws, &atoms)?;
+    let gim = dynamics::gim_from_positions(robot, &mut ws, &atoms)?;
     let polys: Vec<Vec<Poly>> = (0..n).map(|r| (0..=r).map(|c| gim.at(r, c).clone()).collect()).collect();
-    let gravity_polys: Vec<Poly> = dynamics::gravity_at(robot, &mut ws, &atoms)?.to_vec();
+    let gravity_polys: Vec<Poly> = dynamics::gravity_from_positions(robot, &mut ws, &atoms)?.to_vec();
     // the axes' directions depend only on the placements' rotations, which are numbers in a
     // symbolic model (DH α and θ are numbers): the symbols may take any value for the test
     let numeric = robot.map(|p: &Poly| p.constant().map_or(1.0, |c| c.to_f64()));

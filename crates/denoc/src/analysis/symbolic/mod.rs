@@ -4,8 +4,8 @@
 //! designer writes them (`i32: constant ⇔ d3x = 0 and d3y = 0 (a2, m3 ≠ 0)`).
 //!
 //! # Method
-//! The generic kernels run on the model's `Robot<Poly>` ([`crate::dynamics::gim_at`],
-//! [`crate::dynamics::gravity_at`]); every element is an exact canonical polynomial in the
+//! The generic kernels run on the model's `Robot<Poly>` ([`crate::dynamics::gim_from_positions`],
+//! [`crate::dynamics::gravity_from_positions`]); every element is an exact canonical polynomial in the
 //! joint atoms and the parameters. Its basis functions are the harmonics of its
 //! [`crate::symbolic::Fourier`] form times the powers of prismatic displacements; their
 //! coefficients are polynomials in the parameters. An element is **constant ⇔ every

@@ -5,11 +5,12 @@
 //! not reuse solver internals.
 
 use denoc::design::{
-    parameters_of, realize, robot_parameters, robot_with_parameters, solve, spatial_of, DesignProblem, LinkParameters,
-    LinkScale, Margin, PseudoInertia, SolverOptions, Status,
+    realize, robot_parameters, robot_with_parameters, solve, DesignProblem, LinkScale, Margin, PseudoInertia,
+    SolverOptions, Status,
 };
 use denoc::dynamics::{self, Workspace};
 use denoc::model::{self, samples};
+use denoc::model::{spatial_inertia_of, standard_parameters_of, LinkParameters};
 use denoc::spatial::{Sym3, Vec3};
 use denoc::{Error, Robot};
 use nalgebra::{DMatrix, DVector, Matrix4, SMatrix, SVector, SymmetricEigen, Vector4};
@@ -169,7 +170,7 @@ fn pseudo_inertia_round_trips() {
         for i in 0..10 {
             assert!((back[i] - p[i]).abs() <= ROUND_TRIP_RTOL * scale, "π → J → π, entry {i}");
         }
-        assert_eq!(parameters_of(&spatial_of(&p)), p);
+        assert_eq!(standard_parameters_of(&spatial_inertia_of(&p)), p);
         let (m, c, ic) = j.mass_com_inertia().expect("positive mass");
         let again = PseudoInertia::from_mass_com(m, &c, &ic);
         assert!((again.matrix() - j.matrix()).norm() <= ROUND_TRIP_RTOL * j.matrix().norm());
@@ -781,7 +782,7 @@ fn unchecked_robot(robot: &Robot, pi: &DVector<f64>) -> Robot {
         .iter()
         .enumerate()
         .map(|(k, l)| {
-            let si = spatial_of(&block(pi, k));
+            let si = spatial_inertia_of(&block(pi, k));
             let inertial = model::Inertial { mass: si.mass, com: si.com(), inertia: si.inertia_about_com() };
             model::Link { name: l.name.clone(), inertial }
         })

@@ -139,9 +139,11 @@ pub(crate) fn gravity_samples(robot: &Robot, options: &AnalyzeOptions) -> Result
     let rest = rest_positions(robot);
     let mut ws = Workspace::new(robot);
     let mut failure = None;
-    let grid = Grid::sample(axes, &rest, n, |positions, out| match dynamics::gravity_from_positions(robot, &mut ws, positions) {
-        Ok(g) => out.copy_from_slice(g),
-        Err(e) => failure = Some(e),
+    let grid = Grid::sample(axes, &rest, n, |positions, out| {
+        match dynamics::gravity_from_positions(robot, &mut ws, positions) {
+            Ok(g) => out.copy_from_slice(g),
+            Err(e) => failure = Some(e),
+        }
     });
     match failure {
         Some(e) => Err(e),

@@ -7,8 +7,8 @@ use super::fourier::{self, Axis, Grid};
 use super::summary::summarize;
 use super::{balance, AnalyzeOptions, GravityAnalysis, TrigPoly};
 use crate::dynamics::{self, Workspace};
-use crate::spatial::JointPosition;
 use crate::spatial::JointKind;
+use crate::spatial::JointPosition;
 use crate::{Error, Result, Robot};
 
 /// Starting points for the extremum search: the best grid samples.
@@ -67,15 +67,17 @@ pub(crate) fn gim_columns(robot: &Robot, max_grid_points: usize, with_starts: bo
     let mut grids: Vec<Grid> = (0..n).map(|c| Grid::zeros(axes_from(c), n - c)).collect();
     let mut ws = Workspace::new(robot);
     let mut failure = None;
-    fourier::for_each_point(&full, &rest, |p, positions| match dynamics::gim_from_positions(robot, &mut ws, positions) {
-        Ok(gim) => {
-            for (c, grid) in grids.iter_mut().enumerate().take_while(|(_, g)| p < g.points) {
-                for o in 0..n - c {
-                    grid.set(o, p, gim.get(c + o, c));
+    fourier::for_each_point(&full, &rest, |p, positions| {
+        match dynamics::gim_from_positions(robot, &mut ws, positions) {
+            Ok(gim) => {
+                for (c, grid) in grids.iter_mut().enumerate().take_while(|(_, g)| p < g.points) {
+                    for o in 0..n - c {
+                        grid.set(o, p, gim.get(c + o, c));
+                    }
                 }
             }
+            Err(e) => failure = Some(e),
         }
-        Err(e) => failure = Some(e),
     });
     if let Some(e) = failure {
         return Err(e);

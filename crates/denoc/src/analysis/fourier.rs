@@ -11,8 +11,8 @@
 //! The result is a [`TrigPoly`] in the multiple-angle form
 //! `Σ c · Π_prismatic q_k^{d_k} · cos(Σ_revolute h_k q_k)` (or `sin`).
 
-use crate::spatial::JointPosition;
 use crate::spatial::JointKind;
+use crate::spatial::JointPosition;
 use nalgebra::Complex;
 use serde::Serialize;
 use std::fmt::Write;

@@ -36,10 +36,9 @@ mod serialize;
 pub mod simplify;
 pub mod solver;
 
+use crate::model::{spatial_inertia_of, standard_parameters_of};
 pub use counter_mass::{realize, CounterMasses, PointMass, ThinBar};
-pub use pseudo_inertia::{
-    parameters_of, project_psd, spatial_of, symmetric_eigen, LinkParameters, PseudoInertia, PARAMETER_NAMES,
-};
+pub use pseudo_inertia::{project_psd, symmetric_eigen, PseudoInertia};
 pub use simplify::{
     simplify, verify, Alternative, AlternativeRequest, DesignMode, GimTarget, LinkChange, LinkRule, Lump, LumpedResult,
     NamedLink, Outcome, Reason, Redesign, SimplifyReport, SimplifyRequest, SimplifyTarget, Udu, Verification,
@@ -65,7 +64,7 @@ use nalgebra::DVector;
 pub fn robot_parameters(robot: &Robot) -> DVector<f64> {
     let mut pi = DVector::zeros(10 * robot.dof());
     for (k, si) in robot.spatial_inertias().iter().enumerate() {
-        pi.as_mut_slice()[10 * k..10 * k + 10].copy_from_slice(&parameters_of(si));
+        pi.as_mut_slice()[10 * k..10 * k + 10].copy_from_slice(&standard_parameters_of(si));
     }
     pi
 }
@@ -104,7 +103,7 @@ pub fn robot_with_parameters(robot: &Robot, pi: &DVector<f64>) -> Result<Robot> 
         if p[..] == original.as_slice()[10 * k..10 * k + 10] {
             continue; // unchanged: keep the link exactly as it was, not a rounded round trip
         }
-        let si = spatial_of(&p);
+        let si = spatial_inertia_of(&p);
         link.inertial = if si.mass > 0.0 {
             Inertial { mass: si.mass, com: si.com(), inertia: si.inertia_about_com() }
         } else {

@@ -19,39 +19,12 @@
 //! Here `I_xy` and the other off-diagonal parameters are the entries of the inertia *matrix*
 //! (`I_xy = −∫ x y dm`), as in [`SpatialInertia`]'s [`Sym3`].
 
+use crate::model::{spatial_inertia_of, standard_parameters_of};
 use crate::spatial::{SpatialInertia, Sym3, Vec3};
 use nalgebra::{Matrix3, Matrix4, Vector3};
 use std::ops::{Add, Sub};
 
-/// The ten standard inertial parameters of one link, in the order
-/// (m, h_x, h_y, h_z, I_xx, I_yy, I_zz, I_xy, I_xz, I_yz); see [`PARAMETER_NAMES`].
-pub type LinkParameters = [f64; 10];
-
-/// Names of the ten standard parameters, in [`LinkParameters`] order (for messages).
-pub const PARAMETER_NAMES: [&str; 10] = ["m", "h_x", "h_y", "h_z", "I_xx", "I_yy", "I_zz", "I_xy", "I_xz", "I_yz"];
-
-/// The standard parameters of a spatial inertia (mass, first moment, inertia about the origin).
-///
-/// ```
-/// use denoc::design::{parameters_of, spatial_of};
-/// let robot = denoc::model::bundled("planar-2r").unwrap();
-/// let p = parameters_of(&robot.spatial_inertias()[0]);
-/// assert_eq!(p[0], 2.0); // the first rod's mass
-/// assert_eq!(spatial_of(&p), robot.spatial_inertias()[0]);
-/// ```
-pub fn parameters_of(si: &SpatialInertia) -> LinkParameters {
-    let i = &si.inertia;
-    [si.mass, si.h.x, si.h.y, si.h.z, i.xx, i.yy, i.zz, i.xy, i.xz, i.yz]
-}
-
-/// The spatial inertia with these standard parameters (inverse of [`parameters_of`]).
-pub fn spatial_of(p: &LinkParameters) -> SpatialInertia {
-    SpatialInertia {
-        mass: p[0],
-        h: Vec3::new(p[1], p[2], p[3]),
-        inertia: Sym3::new(p[4], p[5], p[6], p[7], p[8], p[9]),
-    }
-}
+pub use crate::model::LinkParameters;
 
 /// A link's 4x4 pseudo-inertia `J = [[Σ, h], [hᵀ, m]]` (kg·m², kg·m, kg), in the link frame.
 ///
@@ -113,11 +86,11 @@ impl PseudoInertia {
     }
     /// From a spatial inertia about the link origin.
     pub fn from_spatial(si: &SpatialInertia) -> Self {
-        Self::from_parameters(&parameters_of(si))
+        Self::from_parameters(&standard_parameters_of(si))
     }
     /// The spatial inertia about the link origin.
     pub fn spatial(&self) -> SpatialInertia {
-        spatial_of(&self.parameters())
+        spatial_inertia_of(&self.parameters())
     }
     /// From mass, mass centre and inertia about the mass centre (link frame).
     pub fn from_mass_com(mass: f64, com: &Vec3, inertia_com: &Sym3) -> Self {

@@ -25,17 +25,7 @@ pub(crate) fn sym3<S: Serializer>(m: &Sym3, s: S) -> Result<S::Ok, S::Error> {
     Entries { xx: m.xx, yy: m.yy, zz: m.zz, xy: m.xy, xz: m.xz, yz: m.yz }.serialize(s)
 }
 
-/// A vector as a list.
-pub(crate) fn slice<S: Serializer>(v: &nalgebra::DVector<f64>, s: S) -> Result<S::Ok, S::Error> {
-    v.as_slice().serialize(s)
-}
-
-/// The rows of a matrix, `[[m11, m12, ...], ...]`.
-pub(crate) fn rows<S: Serializer>(m: &DMatrix<f64>, s: S) -> Result<S::Ok, S::Error> {
-    matrix_rows(m).serialize(s)
-}
-
-/// [`rows`] of an optional matrix (`null` for none).
+/// The rows of an optional matrix, `[[m11, m12, ...], ...]` (`null` for none).
 pub(crate) fn optional_rows<S: Serializer>(m: &Option<DMatrix<f64>>, s: S) -> Result<S::Ok, S::Error> {
     m.as_ref().map(matrix_rows).serialize(s)
 }

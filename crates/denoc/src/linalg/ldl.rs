@@ -117,6 +117,7 @@ fn check_square(a: &[f64], n: usize) -> Result<()> {
 
 /// The unit upper-triangular factorization `M = U D Uᵀ` of a symmetric positive definite
 /// matrix (Saha 1997): the decoupling of the GIM behind the recursive forward dynamics.
+/// Serialized as `{u: rows, d}`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Udu {
     /// Unit upper-triangular U.
@@ -265,5 +266,16 @@ mod tests {
         assert!(matches!(ldl_solve(&[1.0; 4], &mut [0.0; 3]), Err(Error::DimensionMismatch { .. })));
         assert!(matches!(Udu::factor(&DMatrix::zeros(2, 3)), Err(Error::DimensionMismatch { .. })));
         assert!(ldl(&mut [f64::NAN], 1, &mut [0.0]).is_err());
+    }
+}
+
+impl serde::Serialize for Udu {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> std::result::Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let rows: Vec<Vec<f64>> = self.u.row_iter().map(|r| r.iter().copied().collect()).collect();
+        let mut s = serializer.serialize_struct("Udu", 2)?;
+        s.serialize_field("u", &rows)?;
+        s.serialize_field("d", self.d.as_slice())?;
+        s.end()
     }
 }

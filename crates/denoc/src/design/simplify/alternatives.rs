@@ -4,7 +4,7 @@
 use super::outcome::{DesignMode, Udu};
 use super::reasons::{joined, span, Reason};
 use super::request::{AlternativeRequest, GimTarget, Lump, Scope, SimplifyRequest, SimplifyTarget};
-use super::verify::{random_q, verify_with};
+use super::verify::verify_with;
 use super::{simplify, Design, MAX_VARIATION};
 use crate::analysis;
 use crate::design::robot_with_parameters;
@@ -12,8 +12,8 @@ use crate::design::serialize::optional_rows;
 use crate::dynamics::{self, Workspace};
 use crate::{Result, Robot};
 use nalgebra::{DMatrix, DVector};
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
+
+use crate::model::sampling::{ConfigurationSampler, JointSpace};
 use serde::{Serialize, Serializer};
 use std::fmt;
 
@@ -574,10 +574,10 @@ fn diagonal_in_coordinates(robot: &Robot, joints: &[usize], f: &Udu, samples: us
     };
     let dmin = f.d.min();
     let mut ws = Workspace::new(robot);
-    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0xd1a6);
+    let mut sampler = ConfigurationSampler::new(robot, JointSpace::FullTurn, seed ^ 0xd1a6);
     let mut worst = 0.0f64;
     for _ in 0..samples {
-        let q = random_q(robot, &mut rng);
+        let q = sampler.next().unwrap_or_default();
         let m = dynamics::gim(robot, &mut ws, &q)?.to_dmatrix();
         let block = DMatrix::from_fn(b, b, |i, j| m[(joints[i], joints[j])]);
         let t = &uinv * block * uinv.transpose();

@@ -96,9 +96,6 @@ pub const MAX_GRAVITY: f64 = 1e-9;
 /// Singular values of the normalized target rows below this fraction of the largest count
 /// as zero.
 pub const RANK_TOLERANCE: f64 = 1e-10;
-/// Two unit joint axes count as parallel when `|e_i × e_j|` is below this at every sampled
-/// configuration.
-pub const PARALLEL_TOLERANCE: f64 = 1e-9;
 
 /// Redesign `robot`'s mass distribution to meet `request` (module documentation).
 ///
@@ -129,10 +126,8 @@ pub fn simplify(robot: &Robot, request: &SimplifyRequest) -> Result<SimplifyRepo
     };
     let scope = Scope::new(&work, &request::targeted_joints(&work, request)?, Some(request))?;
     request::check_rules(&work, request)?;
-    let parallel_axes: Vec<(usize, usize)> = verify::parallel_axis_pairs(&work, request.seed)?
-        .into_iter()
-        .filter(|&(i, j)| scope.pairs.contains(&(j, i)))
-        .collect();
+    let parallel_axes: Vec<(usize, usize)> =
+        verify::parallel_axis_pairs(&work)?.into_iter().filter(|&(i, j)| scope.pairs.contains(&(j, i))).collect();
     let search = search(&work, request, &scope)?;
     let original = analysis::exact_bounds(&work)?;
     let outcome = match search.found {

@@ -5,7 +5,7 @@ use super::alternatives::Alternative;
 use super::reasons::{joined, Reason};
 use super::request::{Lump, SimplifyTarget};
 use super::verify::Verification;
-use crate::design::serialize::{one_based, optional_rows, rows, slice, sym3, vec3};
+use crate::design::serialize::{one_based, optional_rows, sym3, vec3};
 use crate::design::{realize, CounterMasses, PseudoInertia};
 use crate::spatial::{Sym3, Vec3};
 use crate::{Error, Result, Robot};
@@ -33,63 +33,7 @@ impl fmt::Display for DesignMode {
     }
 }
 
-/// The unit upper-triangular factorization `M = U D Uᵀ` of a symmetric positive definite
-/// matrix (Saha 1997). Serialized as `{u: rows, d}`.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Udu {
-    /// Unit upper-triangular U.
-    #[serde(serialize_with = "rows")]
-    pub u: DMatrix<f64>,
-    /// The diagonal of D (all positive).
-    #[serde(serialize_with = "slice")]
-    pub d: DVector<f64>,
-}
-
-impl Udu {
-    /// Factor `m` from the last row up: `D_j = M_jj − Σ_{k>j} U_jk² D_k`,
-    /// `U_ij = (M_ij − Σ_{k>j} U_ik U_jk D_k) / D_j` for i < j.
-    ///
-    /// # Errors
-    /// [`Error::DimensionMismatch`] for a non-square matrix, [`Error::SingularInertia`] when
-    /// a pivot is not positive (the matrix is not positive definite).
-    ///
-    /// ```
-    /// use denoc::design::Udu;
-    /// use nalgebra::DMatrix;
-    /// let m = DMatrix::from_row_slice(2, 2, &[3.0, 1.0, 1.0, 1.0]);
-    /// let f = Udu::factor(&m).unwrap();
-    /// assert_eq!(f.u[(0, 1)], 1.0);
-    /// assert!((f.d[0] - 2.0).abs() < 1e-15 && f.d[1] == 1.0);
-    /// assert!((f.product() - m).norm() < 1e-14);
-    /// ```
-    pub fn factor(m: &DMatrix<f64>) -> Result<Udu> {
-        let n = m.nrows();
-        if m.ncols() != n {
-            return Err(Error::DimensionMismatch {
-                what: "matrix to factor (square)".into(),
-                expected: n,
-                found: m.ncols(),
-            });
-        }
-        let mut u = DMatrix::identity(n, n);
-        let mut d = DVector::zeros(n);
-        for j in (0..n).rev() {
-            let dj = m[(j, j)] - ((j + 1)..n).map(|k| u[(j, k)] * u[(j, k)] * d[k]).sum::<f64>();
-            if dj.is_nan() || dj <= 0.0 {
-                return Err(Error::SingularInertia { joint: j + 1, pivot: j, value: dj });
-            }
-            d[j] = dj;
-            for i in 0..j {
-                u[(i, j)] = (m[(i, j)] - ((j + 1)..n).map(|k| u[(i, k)] * u[(j, k)] * d[k]).sum::<f64>()) / dj;
-            }
-        }
-        Ok(Udu { u, d })
-    }
-    /// `U D Uᵀ`.
-    pub fn product(&self) -> DMatrix<f64> {
-        &self.u * DMatrix::from_diagonal(&self.d) * self.u.transpose()
-    }
-}
+pub use crate::linalg::Udu;
 
 /// What changed on one link.
 /// Serialized as `{link (1-based), name, mass_before, mass_after, com_before, com_after,

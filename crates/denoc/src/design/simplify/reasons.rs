@@ -3,13 +3,12 @@
 
 use super::super::Constraint;
 use super::request::{GimTarget, SimplifyRequest, SimplifyTarget};
-use super::verify::random_q;
 use crate::design::serialize::one_based;
 use crate::dynamics::{self, Workspace};
 use crate::spatial::JointKind;
 use crate::{Result, Robot};
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
+
+use crate::model::sampling::{ConfigurationSampler, JointSpace};
 use serde::Serialize;
 use std::fmt;
 
@@ -220,11 +219,11 @@ pub(super) fn unbalanceable_prismatic(work: &Robot, joints: &[usize], request: &
     if gn == 0.0 {
         return Ok(Vec::new());
     }
-    let mut rng = ChaCha8Rng::seed_from_u64(request.seed ^ 0x9f15);
+    let mut sampler = ConfigurationSampler::new(work, JointSpace::FullTurn, request.seed ^ 0x9f15);
     let mut ws = Workspace::new(work);
     let mut out = Vec::new();
     for _ in 0..5 {
-        let q = random_q(work, &mut rng);
+        let q = sampler.next().unwrap_or_default();
         let frames = dynamics::forward_kinematics(work, &mut ws, &q)?;
         for &i in joints {
             if work.joints()[i].kind == JointKind::Prismatic

@@ -9,7 +9,7 @@ use std::fmt;
 /// The largest number of verification samples [`super::simplify`] accepts: each costs a GIM
 /// (and every fifth a Coriolis matrix) per verified design, so a million keeps a run on a
 /// 7-joint arm to seconds, and the memory does not grow with it.
-pub const MAX_SAMPLES: usize = 1_000_000;
+pub const MAX_SAMPLES: usize = crate::model::sampling::MAX_CONFIGURATIONS;
 
 /// What the GIM must satisfy.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

@@ -2,11 +2,12 @@
 //! the configuration sampling and geometry it and the reasons use.
 
 use super::request::{GimTarget, Scope, SimplifyTarget};
-use super::{MAX_CORIOLIS, MAX_GRAVITY, MAX_VARIATION, PARALLEL_TOLERANCE};
+use super::{MAX_CORIOLIS, MAX_GRAVITY, MAX_VARIATION};
 use crate::analysis;
 use crate::dynamics::{self, Workspace};
 use crate::model::Severity;
-use crate::spatial::{JointKind, Vec3};
+
+use crate::model::sampling::{ConfigurationSampler, JointSpace};
 use crate::{Result, Robot};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -77,11 +78,12 @@ pub(super) fn verify_with(
     let gim_target = target.gim != GimTarget::Any;
     let weight_scale = robot.gravity().norm() * robot.total_mass() * arm_length_scale(robot);
     let relative_gravity = |g: f64| if weight_scale > 0.0 { g / weight_scale } else { g };
-    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5eed);
+    let mut sampler = ConfigurationSampler::new(robot, JointSpace::FullTurn, seed ^ 0x5eed);
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5eed ^ 0x1);
     let mut ws = Workspace::new(robot);
     let (mut max_variation, mut max_coriolis, mut max_gravity) = (0.0f64, 0.0f64, 0.0f64);
     for s in 0..samples {
-        let q = random_q(robot, &mut rng);
+        let q = sampler.next().unwrap_or_default();
         if gim_target {
             let m = dynamics::gim(robot, &mut ws, &q)?.to_dmatrix();
             for &(i, j) in pairs {
@@ -149,23 +151,6 @@ pub(super) fn verify_with(
     })
 }
 
-/// Random joint values: revolute over a full turn, prismatic within limits (or ±1 m).
-pub(super) fn random_q(robot: &Robot, rng: &mut ChaCha8Rng) -> Vec<f64> {
-    robot
-        .joints()
-        .iter()
-        .map(|j| match j.kind {
-            JointKind::Revolute => rng.gen_range(-std::f64::consts::PI..std::f64::consts::PI),
-            JointKind::Prismatic => match j.limits {
-                Some(l) if l.lower.is_finite() && l.upper.is_finite() && l.upper > l.lower => {
-                    rng.gen_range(l.lower..l.upper)
-                }
-                _ => rng.gen_range(-1.0..1.0),
-            },
-        })
-        .collect()
-}
-
 /// The arm's length scale: distances between consecutive joint origins plus twice the last
 /// link's mass-centre distance from its joint (roughly the reach), or 1 m for a point arm.
 pub(super) fn arm_length_scale(robot: &Robot) -> f64 {
@@ -179,27 +164,8 @@ pub(super) fn arm_length_scale(robot: &Robot) -> f64 {
     }
 }
 
-/// Pairs of revolute joints whose axes are parallel at several random configurations.
-pub(super) fn parallel_axis_pairs(robot: &Robot, seed: u64) -> Result<Vec<(usize, usize)>> {
-    let n = robot.dof();
-    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x9a11);
-    let mut ws = Workspace::new(robot);
-    let revolute: Vec<bool> = robot.joints().iter().map(|j| j.kind == JointKind::Revolute).collect();
-    let mut parallel = vec![vec![true; n]; n];
-    for _ in 0..5 {
-        let q = random_q(robot, &mut rng);
-        let frames = dynamics::forward_kinematics(robot, &mut ws, &q)?;
-        let axes: Vec<Vec3> = frames.iter().map(|f| f.rotation.col(2)).collect();
-        for i in 0..n {
-            for j in (i + 1)..n {
-                if axes[i].cross(&axes[j]).norm() > PARALLEL_TOLERANCE {
-                    parallel[i][j] = false;
-                }
-            }
-        }
-    }
-    Ok((0..n)
-        .flat_map(|i| ((i + 1)..n).map(move |j| (i, j)))
-        .filter(|&(i, j)| revolute[i] && revolute[j] && parallel[i][j])
-        .collect())
+/// Pairs of revolute joints whose axes stay parallel (or anti-parallel), 0-based and
+/// ascending: the pairs of [`crate::analysis::parallel_axes`].
+pub(super) fn parallel_axis_pairs(robot: &Robot) -> Result<Vec<(usize, usize)>> {
+    Ok(crate::analysis::parallel_axes(robot)?.iter().map(|p| (p.joints[0], p.joints[1])).collect())
 }

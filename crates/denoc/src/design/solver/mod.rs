@@ -111,7 +111,7 @@ mod stopping;
 
 pub use options::{ComEllipsoid, DesignProblem, LinkOptions, LinkScale, Margin, SolverOptions};
 
-use super::pseudo_inertia::{LinkParameters, PARAMETER_NAMES};
+use super::pseudo_inertia::LinkParameters;
 use crate::Result;
 use nalgebra::{DMatrix, DVector, SMatrix, SVector};
 use sets::Setup;
@@ -353,7 +353,8 @@ pub(crate) fn residual(a: &DMatrix<f64>, b: &DVector<f64>, pi: &DVector<f64>) ->
     Residual { absolute, relative: if scale > 0.0 { absolute / scale } else { 0.0 } }
 }
 
-/// The name of parameter i of link k, for messages (`link 2 h_x`).
+/// The name of stacked parameter `index` (10 per link), for messages: `h2x`, `IO3zz`
+/// ([`crate::model::StandardParameter::name`]).
 pub fn parameter_label(index: usize) -> String {
-    format!("link {} {}", index / 10 + 1, PARAMETER_NAMES[index % 10])
+    crate::model::StandardParameter::ALL[index % 10].name(index / 10 + 1)
 }

@@ -19,9 +19,9 @@ impl LinkScale {
     /// origin, `ℓ = √(tr Σ / m)`; `None` when the link has no positive mass or extent.
     ///
     /// ```
-    /// use denoc::design::{parameters_of, LinkScale};
+    /// use denoc::{design::LinkScale, model::standard_parameters_of};
     /// let robot = denoc::model::bundled("planar-2r").unwrap();
-    /// let s = LinkScale::natural(&parameters_of(&robot.spatial_inertias()[0])).unwrap();
+    /// let s = LinkScale::natural(&standard_parameters_of(&robot.spatial_inertias()[0])).unwrap();
     /// // a uniform 1 m rod with one end at the origin: ℓ² = 1/3
     /// assert!((s.length * s.length - 1.0 / 3.0).abs() < 1e-4);
     /// ```

@@ -71,12 +71,6 @@ pub enum Error {
         /// The pivot value.
         value: f64,
     },
-    /// An option or request the library does not support.
-    ///
-    /// Deprecated catch-all, being replaced by the structured variants below; no new code
-    /// uses it.
-    #[error("{0}")]
-    Unsupported(String),
     /// A setting or argument is outside the values it can take.
     ///
     /// `what` names the setting in the library's terms (e.g. `"reach factor"`,
@@ -161,18 +155,7 @@ pub enum Error {
         /// The underlying failure.
         reason: String,
     },
-    /// A simulation could not continue: the step size of the adaptive integrator fell below
-    /// what the time resolution allows, the step budget ran out, or the state stopped being
-    /// finite (the arm's dynamics or the controller blew up).
-    #[error("simulation stopped at t = {time} s: {message}")]
-    Simulation {
-        /// Simulated time (s) at which it stopped.
-        time: f64,
-        /// What went wrong and what would fix it.
-        message: String,
-    },
-    /// A simulation stopped before the end of its run, with a cause a program can match (the
-    /// simulator reports this, not [`Error::Simulation`], whose cause is text).
+    /// A simulation stopped before the end of its run, with a cause a program can match.
     #[error("simulation stopped at t = {time} s: {cause}")]
     SimulationStopped {
         /// Simulated time (s) at which it stopped.

@@ -183,11 +183,10 @@ fn lumped_puma_round_trips_through_toml() {
 fn bad_arguments_are_errors() {
     let puma = model::bundled("puma560").unwrap();
     let e = puma.lumped(0, &[0.0; 6]).unwrap_err();
-    assert!(matches!(e, Error::Unsupported(_)), "{e}");
-    assert!(e.to_string().contains("keep 0"), "{e}");
+    assert!(matches!(&e, Error::InvalidOption { value, .. } if value == "0"), "{e}");
     let e = puma.lumped(6, &[]).unwrap_err();
-    assert!(matches!(e, Error::Unsupported(_)), "{e}");
-    assert!(matches!(puma.lumped(7, &[]), Err(Error::Unsupported(_))));
+    assert!(matches!(&e, Error::InvalidOption { value, .. } if value == "6"), "{e}");
+    assert!(matches!(puma.lumped(7, &[]), Err(Error::InvalidOption { .. })));
     let e = puma.lumped(3, &[0.0; 2]).unwrap_err();
     assert!(matches!(e, Error::DimensionMismatch { expected: 3, found: 2, .. }), "{e}");
     assert!(e.to_string().contains("joints 4–6"), "{e}");

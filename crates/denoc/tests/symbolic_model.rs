@@ -633,17 +633,15 @@ fn making_inertial_parameters_symbolic_refuses_clashing_names_and_missing_links(
     let text = one_link("[symbols]\nm1 = 0.5\n", "a = \"m1\"\n");
     let mut model = SymbolicModel::from_toml_str(&text, "c.toml").unwrap();
     match model.make_inertial_symbolic(0) {
-        Err(Error::Unsupported(msg)) => assert_eq!(
-            msg,
-            "cannot make the inertial parameters of link 'l1' symbolic: the name 'm1' is already a symbol of the model (used by link 'l1', field 'a')"
-        ),
+        Err(Error::Conflict { what, reason }) => {
+            assert!(what.contains("'l1'"), "{what}");
+            assert!(reason.contains("'m1'") && reason.contains("link 'l1', field 'a'"), "{reason}");
+        }
         other => panic!("{other:?}"),
     }
     assert_eq!(model.symbols.len(), 1, "nothing changed");
     match model.make_inertial_symbolic(1) {
-        Err(Error::Unsupported(msg)) => {
-            assert_eq!(msg, "cannot make the inertial parameters of link 2 symbolic: the model has 1 link")
-        }
+        Err(Error::OutOfRange { what: "link", index: 2, count: 1, .. }) => {}
         other => panic!("{other:?}"),
     }
     // on Fig. 3 every inertial parameter is a symbol already: nothing to add

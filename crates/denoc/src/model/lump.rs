@@ -28,7 +28,7 @@ impl Robot {
     /// still a rigid configuration).
     ///
     /// # Errors
-    /// [`Error::Unsupported`] unless `1 ≤ keep < n`; [`Error::DimensionMismatch`] when `at`
+    /// [`Error::InvalidOption`] unless `1 ≤ keep < n`; [`Error::DimensionMismatch`] when `at`
     /// does not have `n − keep` values; [`Error::NonFinite`] for NaN or an infinity in `at`;
     /// [`Error::InvalidModel`] if the lumped link fails validation (it cannot for a valid
     /// arm).
@@ -56,12 +56,14 @@ impl Robot {
     pub fn lumped(&self, keep: usize, at: &[f64]) -> Result<Robot> {
         let n = self.dof();
         if keep == 0 || keep >= n {
-            return Err(Error::Unsupported(format!(
-                "{}: cannot keep {keep} of its {n} joints when lumping: keep at least 1 and at most {} \
-                 (at least one joint must be locked)",
-                self.name(),
-                n.saturating_sub(1)
-            )));
+            return Err(Error::InvalidOption {
+                what: format!("joints of {} kept when lumping", self.name()),
+                value: keep.to_string(),
+                reason: format!(
+                    "keep at least 1 and at most {} of its {n} joints (at least one is locked)",
+                    n.saturating_sub(1)
+                ),
+            });
         }
         let what = format!("locked joint values (joints {}–{n})", keep + 1);
         if at.len() != n - keep {

@@ -229,7 +229,7 @@ impl SymbolicModel {
     /// z along it). Entries that are already symbols keep their names.
     ///
     /// # Errors
-    /// [`Error::Unsupported`] when `link` does not exist, or when a standard name is already
+    /// [`Error::OutOfRange`] when `link` does not exist, [`Error::Conflict`] when a standard name is already
     /// a symbol of the model used elsewhere (nothing is changed then).
     ///
     /// ```
@@ -242,21 +242,19 @@ impl SymbolicModel {
     pub fn make_inertial_symbolic(&mut self, link: usize) -> Result<()> {
         let n = self.doc.links.len();
         let Some(l) = self.doc.links.get(link) else {
-            return Err(Error::Unsupported(format!(
-                "cannot make the inertial parameters of link {} symbolic: the model has {n} link{}",
-                link + 1,
-                if n == 1 { "" } else { "s" }
-            )));
+            return Err(Error::OutOfRange { what: "link", index: link + 1, count: n, arm: "model".into() });
         };
         let names = super::written_parameter_names(link);
         let fields = inertial_params(l);
         for (name, p) in names.iter().zip(&fields) {
             if let (Param::Value(_), Some(s)) = (p, self.doc.symbols.iter().find(|s| &s.name == name)) {
-                return Err(Error::Unsupported(format!(
-                    "cannot make the inertial parameters of link '{}' symbolic: the name '{name}' is already a symbol of the model (used by {})",
-                    l.name,
-                    s.uses.join(", ")
-                )));
+                return Err(Error::Conflict {
+                    what: format!("making the inertial parameters of link '{}' symbolic", l.name),
+                    reason: format!(
+                        "the name '{name}' is already a symbol of the model (used by {})",
+                        s.uses.join(", ")
+                    ),
+                });
             }
         }
         let link_name = l.name.clone();

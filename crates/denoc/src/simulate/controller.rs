@@ -10,10 +10,9 @@
 use super::setting;
 use super::trajectory::Reference;
 use crate::dynamics::{self, Workspace};
+use crate::model::sampling::{ConfigurationSampler, JointSpace};
 use crate::text::round_trip;
 use crate::{Error, Result, Robot};
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
 
 /// The measured state a controller sees.
 #[derive(Clone, Copy, Debug)]
@@ -214,15 +213,13 @@ pub fn mean_gim_diagonal(robot: &Robot, samples: usize, seed: u64) -> Result<Vec
             reason: "at least one configuration is needed".into(),
         });
     }
+    crate::model::sampling::check_count("configurations of the mean GIM", samples)?;
     let n = robot.dof();
-    let ranges: Vec<(f64, f64)> = robot.joints().iter().map(|j| j.sampling_range()).collect();
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut sampler = ConfigurationSampler::new(robot, JointSpace::Limits { margin: 0.0 }, seed);
     let mut ws = Workspace::new(robot);
     let (mut q, mut sum) = (vec![0.0; n], vec![0.0; n]);
     for _ in 0..samples {
-        for (qi, &(lo, hi)) in q.iter_mut().zip(&ranges) {
-            *qi = lo + (hi - lo) * rng.gen::<f64>();
-        }
+        sampler.fill(&mut q);
         let gim = dynamics::gim(robot, &mut ws, &q)?;
         for (i, s) in sum.iter_mut().enumerate() {
             *s += gim.get(i, i);

@@ -12,6 +12,10 @@ use denoc::Robot;
 pub fn run(model: &str, options: &LoadOptions, deny_warnings: bool) -> anyhow::Result<bool> {
     let spec = load_spec(model, options)?;
     let mut problems = Robot::check(&spec);
+    if problems.iter().all(|p| p.severity != Severity::Error) {
+        // what only the dynamics show (a GIM singular everywhere)
+        problems.extend(denoc::dynamics::check_dynamics(&Robot::new(spec.clone())?)?);
+    }
     problems.sort_by_key(|p| p.severity != Severity::Error);
     for p in &problems {
         println!("{}", problem_line(&spec.source, p));

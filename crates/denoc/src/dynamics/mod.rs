@@ -39,5 +39,5 @@ pub use gravity::{gravity, gravity_from_positions};
 pub use inverse::{inverse_dynamics, inverse_dynamics_from_positions, Gravity};
 pub use kinematics::{forward_kinematics, forward_kinematics_from_workspace, mass_centres};
 pub use matrix::{Gim, JointMatrix};
-pub use regularity::singular_everywhere;
+pub use regularity::{check_dynamics, singular_everywhere, CHECK_CONFIGURATIONS};
 pub use workspace::{check_vector, Workspace};

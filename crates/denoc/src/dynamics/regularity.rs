@@ -9,6 +9,7 @@
 //! test below asks exactly that of the configurations it is given.
 
 use super::{forward_dynamics_cholesky, Workspace};
+use crate::model::sampling::{configurations, JointSpace};
 use crate::model::{Problem, Severity};
 use crate::{Error, Result, Robot};
 
@@ -59,4 +60,26 @@ pub fn singular_everywhere(robot: &Robot, configurations: &[Vec<f64>]) -> Result
         );
         Problem { severity: Severity::Error, kind: "joint", name, field: "motion".into(), message }
     }))
+}
+
+/// Configurations [`check_dynamics`] tries.
+pub const CHECK_CONFIGURATIONS: usize = 4;
+
+/// The problems of an arm that only its dynamics show (today: a GIM singular at every
+/// configuration, see [`singular_everywhere`]), tried at [`CHECK_CONFIGURATIONS`] seeded
+/// random configurations within the joint ranges. `denoc check` adds them to the per-link
+/// problems of [`Robot::check`].
+///
+/// # Errors
+/// None for a valid arm (the kernels' errors, should they fail).
+///
+/// ```
+/// for name in ["puma560", "ur5", "panda", "stanford", "scara", "saha2006-fig3"] {
+///     let arm = denoc::model::bundled(name).unwrap();
+///     assert!(denoc::dynamics::check_dynamics(&arm).unwrap().is_empty(), "{name}");
+/// }
+/// ```
+pub fn check_dynamics(robot: &Robot) -> Result<Vec<Problem>> {
+    let qs = configurations(robot, CHECK_CONFIGURATIONS, JointSpace::Limits { margin: 0.0 }, 0x5e7)?;
+    Ok(singular_everywhere(robot, &qs)?.into_iter().collect())
 }

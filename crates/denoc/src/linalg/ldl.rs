@@ -10,6 +10,10 @@
 use crate::{Error, Result};
 use nalgebra::{DMatrix, DVector};
 
+/// Pivots of [`ldl`] at or below `PIVOT_RTOL · n · max_k a_kk` count as zero: a few roundings
+/// (4 ε per joint) of the largest diagonal entry.
+pub const PIVOT_RTOL: f64 = 4.0 * f64::EPSILON;
+
 /// `A = L D Lᵀ` in place, for the symmetric n × n matrix `a` (row-major, only its lower
 /// triangle is read):
 ///
@@ -24,7 +28,10 @@ use nalgebra::{DMatrix, DVector};
 /// # Errors
 /// [`Error::DimensionMismatch`] when `a` is not n × n or `scratch` is shorter than n;
 /// [`Error::SingularInertia`] with the first pivot d_j that is not positive (the matrix is not
-/// positive definite; the factors are then partial).
+/// positive definite; the factors are then partial). "Positive" is relative: a pivot at or
+/// below [`PIVOT_RTOL`]` · n · max_k a_kk` is rounding noise of a singular matrix (a joint
+/// that moves no mass of its own gives exactly such a pivot), and solving with it would
+/// return numbers of order 1/ε with no warning.
 ///
 /// ```
 /// use denoc::{model, dynamics::{self, Workspace}};
@@ -39,6 +46,8 @@ pub fn ldl(a: &mut [f64], n: usize, scratch: &mut [f64]) -> Result<()> {
     if scratch.len() < n {
         return Err(Error::DimensionMismatch { what: "LDLᵀ scratch row".into(), expected: n, found: scratch.len() });
     }
+    let scale = (0..n).map(|j| a[j * n + j]).fold(0.0, f64::max);
+    let floor = PIVOT_RTOL * n as f64 * scale;
     for j in 0..n {
         // t_k = l_jk d_k;  d_j = a_jj − Σ_k l_jk t_k
         let mut d = a[j * n + j];
@@ -46,7 +55,7 @@ pub fn ldl(a: &mut [f64], n: usize, scratch: &mut [f64]) -> Result<()> {
             scratch[k] = a[j * n + k] * a[k * n + k];
             d -= a[j * n + k] * scratch[k];
         }
-        if d <= 0.0 || d.is_nan() {
+        if d <= floor || d <= 0.0 || d.is_nan() {
             return Err(Error::SingularInertia { joint: j + 1, pivot: j, value: d });
         }
         a[j * n + j] = d;
@@ -277,5 +286,38 @@ impl serde::Serialize for Udu {
         s.serialize_field("u", &rows)?;
         s.serialize_field("d", self.d.as_slice())?;
         s.end()
+    }
+}
+
+#[cfg(test)]
+mod pivot_tests {
+    use super::*;
+
+    /// A pivot of rounding size beside the largest diagonal entry is refused; a small but
+    /// real one is kept.
+    #[test]
+    fn a_rounding_level_pivot_is_refused_and_a_small_real_one_kept() {
+        for (tiny, singular) in [(1e-17, true), (0.0, true), (-1e-18, true), (1e-12, false)] {
+            let mut a = vec![2.0, 0.5, 0.5, 0.125 + tiny];
+            let r = ldl(&mut a, 2, &mut [0.0; 2]);
+            assert_eq!(matches!(r, Err(Error::SingularInertia { joint: 2, .. })), singular, "{tiny}: {r:?}");
+        }
+    }
+
+    /// UR5 with its last link a point mass on its own axis: joint 6 moves nothing, and forward
+    /// dynamics says so instead of returning accelerations of order 1/ε.
+    #[test]
+    fn a_point_mass_on_its_own_axis_has_no_forward_dynamics() {
+        use crate::dynamics::{self, Workspace};
+        let mut spec = crate::model::bundled_spec("ur5").unwrap();
+        let last = spec.links.last_mut().unwrap();
+        last.inertial.com = crate::spatial::Vec3::zero();
+        last.inertial.inertia = crate::spatial::Sym3::zero();
+        let arm = crate::Robot::new(spec).unwrap();
+        let mut ws = Workspace::new(&arm);
+        let q = [0.3, -1.1, 0.8, 0.2, 1.3, -0.4];
+        let r = dynamics::forward_dynamics_cholesky(&arm, &mut ws, &q, &[0.0; 6], &[1.0; 6]);
+        assert!(matches!(r, Err(Error::SingularInertia { joint: 6, .. })), "{r:?}");
+        assert_eq!(dynamics::check_dynamics(&arm).unwrap().len(), 1);
     }
 }

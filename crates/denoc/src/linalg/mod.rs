@@ -11,5 +11,5 @@ mod ldl;
 mod svd;
 
 pub use eigen::symmetric_eigen;
-pub use ldl::{ldl, ldl_solve, Udu};
+pub use ldl::{ldl, ldl_solve, Udu, PIVOT_RTOL};
 pub use svd::{svd, Svd};

@@ -1,7 +1,7 @@
 //! Forward kinematics: the placement of every link frame.
 
 use super::workspace::Workspace;
-use crate::spatial::{JointPosition, TwistPropagation, Vec3};
+use crate::spatial::{TwistPropagation, Vec3};
 use crate::{Result, Robot, Scalar};
 
 /// Update `ws.x` from `ws.position`: X_i = placement_i · motion_i(q_i).
@@ -10,17 +10,7 @@ use crate::{Result, Robot, Scalar};
 #[inline]
 pub(crate) fn update_joint_placements<S: Scalar>(robot: &Robot<S>, ws: &mut Workspace<S>) {
     for ((x, joint), pos) in ws.x.iter_mut().zip(robot.joints()).zip(&ws.position) {
-        let p = &joint.placement;
-        match pos {
-            JointPosition::Angle { cos, sin } => {
-                x.rotation = p.rotation.mul_rot_z(cos, sin);
-                x.translation = p.translation.clone();
-            }
-            JointPosition::Displacement(q) => {
-                x.rotation = p.rotation.clone();
-                x.translation = &p.translation + &p.rotation.col(2).scale(q);
-            }
-        }
+        pos.placed_into(&joint.placement, x);
     }
 }
 

@@ -122,14 +122,11 @@ impl Workspace<f64> {
     pub(crate) fn set_q(&mut self, robot: &Robot, q: &[f64]) -> crate::Result<()> {
         check_vector(robot, "q", q)?;
         for (p, &qi) in self.position.iter_mut().zip(q) {
-            *p = match p {
-                JointPosition::Angle { .. } => {
-                    // libm's sincos shares one argument reduction (std's sin_cos does two).
-                    let (sin, cos) = libm::sincos(qi);
-                    JointPosition::Angle { cos, sin }
-                }
-                JointPosition::Displacement(_) => JointPosition::Displacement(qi),
+            let kind = match p {
+                JointPosition::Angle { .. } => crate::spatial::JointKind::Revolute,
+                JointPosition::Displacement(_) => crate::spatial::JointKind::Prismatic,
             };
+            *p = JointPosition::of(kind, qi);
         }
         Ok(())
     }

@@ -1,7 +1,7 @@
 //! Locking the distal joints of an arm: the links beyond them become one rigid payload.
 
 use super::{Inertial, Robot};
-use crate::dynamics::{self, Workspace};
+use crate::spatial::{JointPosition, TwistPropagation};
 use crate::{Error, Result};
 
 impl Robot {
@@ -72,24 +72,13 @@ impl Robot {
         if let Some(index) = at.iter().position(|x| !x.is_finite()) {
             return Err(Error::NonFinite { what, index, value: at[index] });
         }
-        // The distal links as an arm whose base is link keep−1: its forward kinematics at
-        // `at` places each of them in frame keep−1.
-        let distal = Robot::from_compiled(
-            format!("{}-distal", self.name()),
-            self.source().to_string(),
-            self.links()[keep - 1].name.clone(),
-            self.joints()[keep..].to_vec(),
-            self.links()[keep..].to_vec(),
-            self.gravity().clone(),
-            None,
-            vec![],
-        );
-        let mut ws = Workspace::new(&distal);
-        let frames = dynamics::forward_kinematics(&distal, &mut ws, at)?;
-        // M'_k = M_k + Σ_{j>k} ᵏX_jᵀ M_j ᵏX_j
+        // ᵏX_j = X_{k+1}(at_1) ⋯ X_j(at_{j−k}); M'_k = M_k + Σ_{j>k} ᵏX_jᵀ M_j ᵏX_j
         let mut payload = self.spatial_inertias()[keep - 1].clone();
-        for (x, m) in frames.iter().zip(distal.spatial_inertias()) {
-            payload.add_assign(&x.inertia_to_parent(m));
+        let (mut chain, mut x) = (TwistPropagation::identity(), TwistPropagation::identity());
+        for ((joint, m), &q) in self.joints()[keep..].iter().zip(&self.spatial_inertias()[keep..]).zip(at) {
+            JointPosition::of(joint.kind, q).placed_into(&joint.placement, &mut x);
+            chain = chain.then(&x);
+            payload.add_assign(&chain.inertia_to_parent(m));
         }
         let mut spec = self.to_spec();
         spec.name = format!("{}-lumped", self.name());

@@ -585,3 +585,13 @@ fn parallel_axes_of_the_analysis_come_from_the_one_test() {
     let p = &a.parallel_axes[0];
     assert!((p.element_mean - p.sign * p.diagonal_mean).abs() < 1e-12 * p.diagonal_mean);
 }
+
+/// The numeric conditions say what their names mean (issue 14: `I2xx` meant the inertia about
+/// the origin here and about the mass centre in the symbolic output).
+#[test]
+fn conditions_come_with_the_meaning_of_their_names() {
+    let robot = denoc::model::bundled("planar-2r").unwrap();
+    let a = analyze(&robot, &AnalyzeOptions::default()).unwrap();
+    assert!(a.elements.iter().any(|e| e.zero_conditions.iter().any(|c| c.contains("IO2zz"))), "{:?}", a.elements);
+    assert!(a.notes.iter().any(|n| n.contains("IO_kxx") && n.contains("about the frame origin")), "{:?}", a.notes);
+}

@@ -213,8 +213,15 @@ pub(super) fn notes(a: &Analysis) -> Vec<String> {
             "every element is constant: the Coriolis and centrifugal terms vanish for all velocities".to_string(),
         );
     }
+    if a.elements.iter().any(|e| !e.conditions.is_empty() || !e.zero_conditions.is_empty()) {
+        notes.push(STANDARD_PARAMETER_NOTE.to_string());
+    }
     notes
 }
+
+/// What the names in the numeric conditions mean (one meaning per name across denoc:
+/// `crate::model::parameters`).
+pub const STANDARD_PARAMETER_NOTE: &str = "conditions are in the standard parameters of each compiled link frame k (origin on joint axis k, z along it): m_k mass, h_kx..h_kz = m_k c_k first moment, IO_kxx..IO_kyz inertia about the frame origin O_k (not the central inertia I_kxx of a model file)";
 
 /// Class, dependence, mean and amplitude of a Fourier form.
 pub(super) fn summarize(

@@ -591,7 +591,9 @@ fn parallel_axes_of_the_analysis_come_from_the_one_test() {
 #[test]
 fn conditions_come_with_the_meaning_of_their_names() {
     let robot = denoc::model::bundled("planar-2r").unwrap();
-    let a = analyze(&robot, &AnalyzeOptions::default()).unwrap();
+    let a = analyze(&robot, &AnalyzeOptions { conditions: true, ..AnalyzeOptions::default() }).unwrap();
     assert!(a.elements.iter().any(|e| e.zero_conditions.iter().any(|c| c.contains("IO2zz"))), "{:?}", a.elements);
     assert!(a.notes.iter().any(|n| n.contains("IO_kxx") && n.contains("about the frame origin")), "{:?}", a.notes);
+    let plain = analyze(&robot, &AnalyzeOptions::default()).unwrap();
+    assert!(!plain.notes.iter().any(|n| n.contains("IO_kxx")), "no conditions, no legend");
 }

@@ -440,9 +440,7 @@ impl<S: Scalar> Robot<S> {
     /// build serial chains only.
     #[cfg(test)]
     pub(crate) fn with_parents(mut self, parents: Vec<Option<usize>>) -> Robot<S> {
-        assert!(
-            parents.len() == self.joints.len() && parents.iter().enumerate().all(|(i, p)| p.map_or(true, |p| p < i))
-        );
+        assert!(parents.len() == self.joints.len() && parents.iter().enumerate().all(|(i, p)| p.is_none_or(|p| p < i)));
         self.parents = parents;
         self
     }

@@ -182,7 +182,7 @@ fn check_scale(spec: &RobotSpec) -> Vec<Problem> {
         if j.kind == crate::spatial::JointKind::Prismatic {
             reach += j.limits.map_or(0.0, |l| l.lower.abs().max(l.upper.abs()));
         }
-        if !(reach <= MAX_INERTIA_TERM.sqrt()) {
+        if reach.is_nan() || reach > MAX_INERTIA_TERM.sqrt() {
             let message = format!(
                 "the joint origins reach {reach:e} m from the base, beyond the {:e} m whose squares the dynamics can carry",
                 MAX_INERTIA_TERM.sqrt()
@@ -197,7 +197,7 @@ fn check_scale(spec: &RobotSpec) -> Vec<Problem> {
             ("mass", m * g * r, "N·m of gravity torque"),
             ("inertia", l.inertial.inertia.max_abs(), "kg·m²"),
         ];
-        if let Some((field, size, unit)) = terms.into_iter().find(|t| !(t.1 <= MAX_INERTIA_TERM)) {
+        if let Some((field, size, unit)) = terms.into_iter().find(|t| t.1.is_nan() || t.1 > MAX_INERTIA_TERM) {
             let message = format!(
                 "mass {m:e} kg at up to {r:e} m from the base gives terms of {size:e} {unit}, beyond the \
                  {MAX_INERTIA_TERM:e} that the dynamics can carry in f64 (products of such terms overflow); \

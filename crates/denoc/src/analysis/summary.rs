@@ -184,7 +184,7 @@ impl Analysis {
     ///
     /// # Errors
     /// Never in practice (serde_json failing on a plain struct); reported as
-    /// [`Error::Output`].
+    /// [`crate::Error::Output`].
     pub fn to_json(&self) -> Result<String> {
         crate::json::to_string_pretty(self)
     }

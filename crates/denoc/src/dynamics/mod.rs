@@ -6,7 +6,7 @@
 //!
 //! * `gim(robot, ws, q)` and the like take joint values q (`f64`);
 //! * `*_from_positions(robot, ws, positions, ...)` take the joint positions as
-//!   [`JointPosition`]s (cos/sin pairs or displacements) over any [`crate::Scalar`]: the
+//!   [`JointPosition`](crate::spatial::JointPosition)s (cos/sin pairs or displacements) over any [`crate::Scalar`]: the
 //!   division-free kernels (kinematics, GIM, inverse dynamics, gravity) run this way on
 //!   symbolic scalars too;
 //! * `*_from_workspace(robot, ws, ...)` use the positions already in the workspace

@@ -7,7 +7,7 @@
 //! # Method
 //!
 //! 1. **Targets as linear equations.** Every GIM element and every gravity torque is linear
-//!    in the standard parameters π (10 per link, [`super::LinkParameters`]), and so are their
+//!    in the standard parameters π (10 per link, [`crate::model::LinkParameters`]), and so are their
 //!    Fourier coefficients. "Constant" is "every non-constant coefficient of the targeted
 //!    elements is zero", "decoupled" adds the constant coefficients off the diagonal, both
 //!    from [`crate::analysis::invariance_system`] (coefficients exact from 5 samples per

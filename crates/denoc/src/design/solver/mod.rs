@@ -2,7 +2,7 @@
 //!
 //! # Problem
 //!
-//! Given the stacked standard parameters π₀ ∈ R¹⁰ⁿ of n links (see [`super::LinkParameters`]),
+//! Given the stacked standard parameters π₀ ∈ R¹⁰ⁿ of n links (see [`crate::model::LinkParameters`]),
 //! linear targets `A π = b` and per-link [`LinkOptions`], find
 //!
 //! ```text
@@ -312,8 +312,8 @@ pub(super) const PIN_FACTOR: f64 = 100.0;
 /// for the method, metric and stopping rules).
 ///
 /// # Errors
-/// [`Error::DimensionMismatch`] when `a`, `b`, `pi0` and `links` do not fit together,
-/// [`Error::NonFinite`] for NaN or infinite data, [`Error::InvalidOption`] for meaningless
+/// [`crate::Error::DimensionMismatch`] when `a`, `b`, `pi0` and `links` do not fit together,
+/// [`crate::Error::NonFinite`] for NaN or infinite data, [`crate::Error::InvalidOption`] for meaningless
 /// options (non-positive scales or weights, a negative margin, an empty box, ...), naming
 /// the link and the field in `what`.
 ///

@@ -60,7 +60,7 @@ pub struct LinkOptions {
     /// Parameters held at their original value, in [`LinkParameters`] order.
     pub fixed: [bool; 10],
     /// Only add material: `J − J₀ ⪰ 0`, the change is itself a body (buildable as
-    /// counter-masses, [`super::realize`]). Combine with [`LinkOptions::added_reach`]: without
+    /// counter-masses, [`crate::design::realize`]). Combine with [`LinkOptions::added_reach`]: without
     /// it the nearest change may add inertia but no mass (cheapest in the metric), which no
     /// counter-mass can build.
     pub gain_only: bool,
@@ -265,7 +265,7 @@ impl DesignProblem {
     }
 }
 
-/// Iteration controls of [`solve`].
+/// Iteration controls of [`super::solve`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct SolverOptions {
     /// Cycle cap.

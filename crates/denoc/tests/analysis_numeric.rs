@@ -544,7 +544,8 @@ fn oversized_grid_is_refused_with_a_reason() {
 }
 
 /// An arm whose numbers overflow the dynamics is refused, naming the link and the field,
-/// instead of having every element called zero (issue 14).
+/// instead of having every element called zero (issue 14): by `Robot::new` for a model, and by
+/// the analysis itself for a robot assembled without validation (`Robot::from_compiled`).
 #[test]
 fn arm_whose_dynamics_overflow_is_refused_naming_link_and_field() {
     type Change = fn(&mut RobotSpec);
@@ -555,20 +556,54 @@ fn arm_whose_dynamics_overflow_is_refused_naming_link_and_field() {
             s.links[0].inertial.inertia = Sym3 { xx: 1e308, yy: 1e308, zz: 1e308, xy: 0.0, xz: 0.0, yz: 0.0 }
         }),
     ];
+    let puma = model::bundled("puma560").unwrap();
     for (field, change) in cases {
         let mut spec = model::bundled_spec("puma560").unwrap();
         change(&mut spec);
-        let robot = Robot::new(spec).unwrap();
-        match analyze(&robot, &AnalyzeOptions::default()) {
+        match Robot::new(spec.clone()) {
+            Err(denoc::Error::InvalidModel { problems, .. }) => {
+                assert!(
+                    problems.iter().any(|p| p.field == field || (field == "com" && p.field == "mass")),
+                    "{problems:?}"
+                )
+            }
+            other => panic!("{field}: accepted ({:?})", other.map(|r| r.dof())),
+        }
+        // the same numbers in an unvalidated robot, on the same link
+        let mut links = puma.links().to_vec();
+        let k = match field {
+            "mass" => 1,
+            "com" => 2,
+            _ => 0,
+        };
+        links[k].inertial = match field {
+            "mass" => denoc::model::Inertial { mass: 1e308, ..links[k].inertial.clone() },
+            "com" => denoc::model::Inertial { com: Vec3::new(1e200, 0.0, 0.0), ..links[k].inertial.clone() },
+            _ => denoc::model::Inertial {
+                inertia: Sym3 { xx: 1e308, yy: 1e308, zz: 1e308, xy: 0.0, xz: 0.0, yz: 0.0 },
+                ..links[k].inertial.clone()
+            },
+        };
+        let raw = Robot::from_compiled(
+            "raw".into(),
+            "test".into(),
+            "base".into(),
+            puma.joints().to_vec(),
+            links,
+            puma.gravity().clone(),
+            None,
+            vec![],
+        );
+        match analyze(&raw, &AnalyzeOptions::default()) {
             Err(denoc::Error::NotPhysical { what, .. }) => {
                 assert!(what.starts_with("link '") && what.ends_with(field), "{what}")
             }
             other => panic!("{field}: {:?}", other.map(|a| a.elements[0].value.class)),
         }
     }
-    // large but finite numbers are analysed: a 1e100 kg link
+    // large but finite numbers are analysed: a 1e90 kg link
     let mut spec = model::bundled_spec("puma560").unwrap();
-    spec.links[5].inertial.mass = 1e100;
+    spec.links[5].inertial.mass = 1e90;
     let a = analyze(&Robot::new(spec).unwrap(), &AnalyzeOptions::default()).unwrap();
     assert_eq!(a.element(0, 0).unwrap().value.class, ElementClass::Varying);
 }

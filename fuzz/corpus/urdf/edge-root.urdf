@@ -1,0 +1,1 @@
+<notarobot name="x"><link name="b"/></notarobot>

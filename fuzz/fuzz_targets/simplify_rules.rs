@@ -66,12 +66,8 @@ fuzz_target!(|data: &[u8]| {
     if input.rules.len() > 6 {
         return;
     }
-    // A weight of 1e249 keeps the solver busy for 10 s (Jacobi eigen-solves of the pseudo-
-    // inertias): fuzz/artifacts-found/simplify_rules/weight-1e249-slow-solver.bin, until the
-    // library bounds the weights.
-    if input.rules.iter().any(|r| r.weight.is_some_and(|w| w.0.abs() > 1e6)) {
-        return;
-    }
+    // weights beyond [1e-6, 1e6] are refused by the library since
+    // fuzz/artifacts-found/simplify_rules/weight-1e249-slow-solver.bin (10 s of solver time)
     if std::env::var_os("FUZZ_PRINT").is_some() {
         eprintln!("{input:?}");
     }
@@ -111,14 +107,15 @@ fuzz_target!(|data: &[u8]| {
         Err(e) => return denoc_fuzz::assert_message(&e),
         Ok(report) => report,
     };
-    if !report.feasible {
+    let Some(design) = report.design() else {
+        assert!(!report.is_feasible());
         return;
-    }
-    let new = report.robot.as_ref().expect("a feasible report has a robot");
+    };
+    let new = &design.robot;
     Robot::new(new.to_spec()).unwrap_or_else(|e| panic!("the redesigned arm is not valid: {e}\n{request:?}"));
-    assert!(report.verification.as_ref().is_some_and(|v| v.passed), "feasible but not verified: {request:?}");
+    assert!(design.verification.passed, "feasible but not verified: {request:?}");
     assert_eq!(new.dof(), robot.dof());
-    assert_eq!(report.changes.len(), robot.dof(), "one change per link");
+    assert_eq!(design.changes.len(), robot.dof(), "one change per link");
     if request.lump.is_some() {
         return; // the rules then name links of the lumped arm
     }

@@ -80,16 +80,12 @@ pub fn assert_same_dynamics(a: &Robot, b: &Robot, how: &str) {
 }
 
 /// A valid robot written as URDF and as denoc TOML reads back, valid, with the same joints
-/// and dynamics.
-///
-/// A robot with a control character in a name is not written as URDF (XML cannot hold one,
-/// even as a character reference): the loaders are being changed to refuse such names, and
-/// `fuzz/artifacts-found/toml/control-character-in-name.toml` keeps the input that found it.
+/// and dynamics. (A valid robot has no control character in a name: `Robot::new` refuses
+/// them since `fuzz/artifacts-found/toml/control-character-in-name.toml`.)
 pub fn assert_round_trips(robot: &Robot) {
     assert_finite_spec(&robot.to_spec());
-    if !has_control_character(robot) {
-        assert_urdf_round_trip(robot);
-    }
+    assert!(!has_control_character(robot), "a valid robot with a control character in a name");
+    assert_urdf_round_trip(robot);
     let text = toml_format::to_string(robot);
     let back = toml_format::parse_str(&text, "exported.toml")
         .and_then(Robot::new)
@@ -111,10 +107,9 @@ fn assert_urdf_round_trip(robot: &Robot) {
     let back = urdf::parse_str(&text, "exported.urdf", None)
         .and_then(Robot::new)
         .unwrap_or_else(|e| panic!("the URDF written for a valid robot does not load: {e}\n{text}"));
-    // URDF reads `lower = upper = 0` as "no range" (urdf-rs's default): a TOML range 0..0 comes
-    // back as no limits (fuzz/artifacts-found/toml/zero-limits-lost-in-urdf.toml)
-    let zero_range_as_none = |l: Option<Limits>| l.filter(|l| !(l.lower == 0.0 && l.upper == 0.0));
-    assert_same_joints_but(robot, &back, "URDF export → import", zero_range_as_none);
+    // an empty range (URDF reads 0..0 as "no range") is refused by `Robot::new` since
+    // fuzz/artifacts-found/toml/zero-limits-lost-in-urdf.toml, so limits come back as written
+    assert_same_joints_but(robot, &back, "URDF export → import", |l: Option<Limits>| l);
     assert_same_dynamics(robot, &back, "URDF export → import");
 }
 

@@ -131,6 +131,13 @@ pub fn check_spec(spec: &RobotSpec) -> Vec<Problem> {
         if let Some(l) = j.limits {
             if !(l.lower.is_finite() && l.upper.is_finite()) || l.lower.is_nan() || l.upper.is_nan() {
                 out.push(problem(E, "joint", &j.name, "limit", "limits are not finite".into()));
+            } else if l.lower == l.upper {
+                let message = format!(
+                    "lower and upper limit are both {}: an empty range (a joint that cannot move is a fixed \
+                     joint; give no limits if they are unknown)",
+                    l.lower
+                );
+                out.push(problem(E, "joint", &j.name, "limit", message));
             } else if l.lower > l.upper {
                 out.push(problem(
                     E,

@@ -59,6 +59,8 @@ impl SimplifyTarget {
     pub fn parse(text: &str) -> Result<SimplifyTarget> {
         let mut target = SimplifyTarget { gim: GimTarget::Any, balanced: false };
         let words: Vec<&str> = text.split([',', '+']).map(str::trim).collect();
+        // messages quote the text, at most a line of it
+        let quoted = crate::text::truncated(text, 80);
         for word in &words {
             let gim = match *word {
                 "constant" => GimTarget::Constant,
@@ -70,17 +72,18 @@ impl SimplifyTarget {
                 other => {
                     return Err(Error::InvalidOption {
                         what: "simplify target".into(),
-                        value: text.into(),
+                        value: quoted.clone(),
                         reason: format!(
-                            "'{other}' is not a target: use constant, decoupled, balanced or a combination such \
-                             as constant,balanced"
+                            "'{}' is not a target: use constant, decoupled, balanced or a combination such \
+                             as constant,balanced",
+                            crate::text::truncated(other, 40)
                         ),
                     })
                 }
             };
             if target.gim != GimTarget::Any && target.gim != gim {
                 return Err(Error::Conflict {
-                    what: format!("simplify target '{text}'"),
+                    what: format!("simplify target '{quoted}'"),
                     reason: "decoupled already includes constant; give one of them".into(),
                 });
             }
@@ -89,7 +92,7 @@ impl SimplifyTarget {
         if target.gim == GimTarget::Any && !target.balanced {
             return Err(Error::InvalidOption {
                 what: "simplify target".into(),
-                value: text.into(),
+                value: quoted.clone(),
                 reason: "no target given: use constant, decoupled, balanced or a combination".into(),
             });
         }

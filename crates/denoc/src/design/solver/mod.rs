@@ -109,7 +109,7 @@ pub mod options;
 mod sets;
 mod stopping;
 
-pub use options::{ComEllipsoid, DesignProblem, LinkOptions, LinkScale, Margin, SolverOptions};
+pub use options::{ComEllipsoid, DesignProblem, LinkOptions, LinkScale, Margin, SolverOptions, MAX_WEIGHT, MIN_WEIGHT};
 
 use super::pseudo_inertia::LinkParameters;
 use crate::Result;

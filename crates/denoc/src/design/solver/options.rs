@@ -46,6 +46,13 @@ pub enum Margin {
     Matrix(Matrix4<f64>),
 }
 
+/// Smallest cost weight of a link. Weights are relative: beyond 1e±6 they only make the
+/// metric ill-conditioned (a weight of 1e249 kept the solver busy for 10 s on the planar 2R
+/// arm, found by `fuzz/`).
+pub const MIN_WEIGHT: f64 = 1e-6;
+/// Largest cost weight of a link (see [`MIN_WEIGHT`]).
+pub const MAX_WEIGHT: f64 = 1e6;
+
 /// What may change in one link, and how changes are weighed.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LinkOptions {
@@ -53,7 +60,8 @@ pub struct LinkOptions {
     pub name: String,
     /// Mass and length scales of the metric and the relative margin.
     pub scale: LinkScale,
-    /// Cost weight wₖ (> 0) of this link's changes: larger keeps it closer to the original.
+    /// Cost weight wₖ of this link's changes, within [[`MIN_WEIGHT`], [`MAX_WEIGHT`]]: larger
+    /// keeps it closer to the original.
     pub weight: f64,
     /// Realizability margin.
     pub margin: Margin,
@@ -327,8 +335,9 @@ pub(super) fn check_link(k: usize, o: &LinkOptions) -> Result<()> {
             "both must be positive and finite",
         );
     }
-    if !positive(o.weight) {
-        return bad("weight", o.weight.to_string(), "must be positive and finite");
+    if !(positive(o.weight) && (MIN_WEIGHT..=MAX_WEIGHT).contains(&o.weight)) {
+        let reason = format!("must be within [{MIN_WEIGHT:e}, {MAX_WEIGHT:e}] (a relative cost weight)");
+        return bad("weight", o.weight.to_string(), &reason);
     }
     match &o.margin {
         Margin::Relative(eps) if !(*eps >= 0.0 && eps.is_finite()) => {

@@ -135,10 +135,11 @@ fn arm_whose_dynamics_overflow_exits_2_naming_link_and_field() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("heavy.toml");
     let text =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/saha2006-fig3.toml")).unwrap();
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../denoc/models/saha2006-fig3.toml")).unwrap();
     assert!(text.contains("mass = 0.7252"));
     std::fs::write(&path, text.replace("mass = 0.7252", "mass = 1e308")).unwrap();
     let run = denoc(["analyze", path.to_str().unwrap()]).expect_code(2);
-    assert!(run.stderr.contains("mass") && run.stderr.contains("not physical"), "{}", run.stderr);
+    // refused when the model is loaded (validation), before any analysis
+    assert!(run.stderr.contains("field mass") && run.stderr.contains("beyond the 1e100"), "{}", run.stderr);
     assert!(!run.stdout.contains("zero"), "{}", run.stdout);
 }

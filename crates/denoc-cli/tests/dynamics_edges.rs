@@ -74,12 +74,10 @@ fn results_that_overflow_are_errors_naming_the_quantity_and_the_input() {
     let dir = tempfile::tempdir().unwrap();
     let rp = write(&dir, "rp.toml", &RP.replace("MASS", "1.0"));
     let heavy = write(&dir, "heavy.toml", &RP.replace("MASS", "1e308").replace("[0.1, 0, 0]", "[10, 0, 0]"));
-    let cases: [(&std::path::Path, &[&str], &[&str]); 5] = [
-        (
-            &heavy,
-            &["--q", "0,0"],
-            &["generalized inertia matrix I(q) is not finite (entry (1, 1)", "largest mass: 1e308 kg, link 'arm'"],
-        ),
+    // an arm whose numbers overflow is refused when it is loaded, naming link and field
+    let run = denoc(["dynamics", arg(&heavy), "--q", "0,0"]).expect_code(2);
+    assert!(run.stdout.is_empty() && run.stderr.contains("link 'arm', field mass"), "{}", run.stderr);
+    let cases: [(&std::path::Path, &[&str], &[&str]); 4] = [
         (&rp, &["--q", "0,1e160"], &["generalized inertia matrix", "--q (largest: 1e160 at joint 2)"]),
         (&rp, &["--q", "0,1", "--qd", "1e200,1e200", "--qdd", "0,0"], &["inverse dynamics", "--qd (largest: 1e200"]),
         (&rp, &["--q", "0,1", "--qd", "1e200,1e200", "--tau", "0,0"], &["forward dynamics", "--qd (largest: 1e200"]),

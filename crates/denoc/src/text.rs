@@ -43,14 +43,8 @@ impl NumberStyle {
 /// ```
 pub fn significant(x: f64, style: NumberStyle) -> String {
     fixed_point(x, style).unwrap_or_else(|| {
-        if !x.is_finite() {
-            return if x.is_nan() {
-                "NaN".into()
-            } else if x > 0.0 {
-                "inf".into()
-            } else {
-                "-inf".into()
-            };
+        if let Some(text) = non_finite(x) {
+            return text;
         }
         let prec = style.digits.clamp(1, 17) - 1;
         let s = format!("{x:.prec$e}");
@@ -103,17 +97,21 @@ pub fn round_trip(x: f64) -> String {
     if x == 0.0 {
         return "0".into();
     }
-    if !x.is_finite() {
-        return if x.is_nan() {
-            "NaN".into()
-        } else if x > 0.0 {
-            "inf".into()
-        } else {
-            "-inf".into()
-        };
+    if let Some(text) = non_finite(x) {
+        return text;
     }
     let s = format!("{x:?}");
     s.strip_suffix(".0").map(str::to_string).unwrap_or(s)
+}
+
+/// `NaN`, `inf` or `-inf` for a non-finite `x`, `None` for a number.
+fn non_finite(x: f64) -> Option<String> {
+    match x {
+        x if x.is_nan() => Some("NaN".into()),
+        f64::INFINITY => Some("inf".into()),
+        f64::NEG_INFINITY => Some("-inf".into()),
+        _ => None,
+    }
 }
 
 /// Text safe inside XML character data and attribute values (`& < > " '` as entities).

@@ -19,7 +19,13 @@ pub const CHANGE_RTOL: f64 = 1e-9;
 /// let fig3 = denoc::model::bundled("saha2006-fig3").unwrap();
 /// let puma = denoc::model::bundled("puma560").unwrap();
 /// assert!(denoc::report::check_comparable(&fig3, &fig3).is_ok());
-/// assert!(denoc::report::check_comparable(&fig3, &puma).is_err());
+/// // 3 joints against 6: refused, naming both arms and their joint counts
+/// match denoc::report::check_comparable(&fig3, &puma) {
+///     Err(denoc::Error::Conflict { what, .. }) => {
+///         assert!(what.contains("saha2006-fig3 (3 joints)") && what.contains("puma560 (6 joints)"), "{what}")
+///     }
+///     other => panic!("{other:?}"),
+/// }
 /// ```
 pub fn check_comparable(first: &Robot, other: &Robot) -> Result<()> {
     let (a, b) = (first.source(), other.source());

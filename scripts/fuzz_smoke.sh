@@ -10,7 +10,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 seconds="${FUZZ_SECONDS:-30}"
-targets=(urdf toml toml_symbolic set vector simplify_target simplify_rules)
+targets=(urdf toml toml_symbolic set vector simplify_target simplify_args simplify_rules)
 
 if ! rustup toolchain list | grep -q '^nightly'; then
   echo "fuzz_smoke: the nightly toolchain is missing (cargo fuzz needs it): rustup toolchain install nightly" >&2

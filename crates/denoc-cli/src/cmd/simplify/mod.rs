@@ -26,8 +26,8 @@ macro_rules! rows {
 mod args;
 mod text;
 
-pub use args::{ElementList, Freedom, JointList, LumpAt, LumpRange, MaxAddedMass, PerLink};
 use args::*;
+pub use args::{ElementList, Freedom, JointList, LumpAt, LumpRange, MaxAddedMass, PerLink};
 
 use text::render;
 

@@ -70,7 +70,12 @@ pub fn assert_same_dynamics(a: &Robot, b: &Robot, how: &str) {
             // an arm whose numbers overflow the GIM (mass 1e308): nothing to compare
             return;
         }
-        let scale = ma.iter().fold(0.0_f64, |s, v| s.max(v.abs()));
+        // The writers tidy numbers relative to the scale they were computed with (a link's
+        // largest inertia entry): a link whose entries span more than 1/ε (an inertia of 4e43
+        // beside 5e-4, artifacts-found/urdf/inertia-spanning-47-orders.urdf) has its small
+        // entries at rounding level already, so they are compared at that level.
+        let parameters = a.spatial_inertias().iter().map(|m| m.inertia.max_abs()).fold(0.0_f64, f64::max);
+        let scale = ma.iter().fold(0.0_f64, |s, v| s.max(v.abs())).max(parameters * 1e-7);
         let worst = ma.iter().zip(&mb).fold(0.0_f64, |s, (x, y)| s.max((x - y).abs()));
         assert!(
             worst <= ROUND_TRIP_RTOL * scale || worst <= f64::MIN_POSITIVE,

@@ -126,8 +126,11 @@ pub fn simplify(robot: &Robot, request: &SimplifyRequest) -> Result<SimplifyRepo
     };
     let scope = Scope::new(&work, &request::targeted_joints(&work, request)?, Some(request))?;
     request::check_rules(&work, request)?;
-    let parallel_axes: Vec<(usize, usize)> =
-        verify::parallel_axis_pairs(&work)?.into_iter().filter(|&(i, j)| scope.pairs.contains(&(j, i))).collect();
+    let parallel_axes: Vec<(usize, usize)> = crate::analysis::parallel_axes(&work)?
+        .iter()
+        .map(|p| (p.joints[0], p.joints[1]))
+        .filter(|&(i, j)| scope.pairs.contains(&(j, i)))
+        .collect();
     let search = search(&work, request, &scope)?;
     let original = analysis::exact_bounds(&work)?;
     let outcome = match search.found {

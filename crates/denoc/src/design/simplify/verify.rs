@@ -163,9 +163,3 @@ pub(super) fn arm_length_scale(robot: &Robot) -> f64 {
         1.0
     }
 }
-
-/// Pairs of revolute joints whose axes stay parallel (or anti-parallel), 0-based and
-/// ascending: the pairs of [`crate::analysis::parallel_axes`].
-pub(super) fn parallel_axis_pairs(robot: &Robot) -> Result<Vec<(usize, usize)>> {
-    Ok(crate::analysis::parallel_axes(robot)?.iter().map(|p| (p.joints[0], p.joints[1])).collect())
-}

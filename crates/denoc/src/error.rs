@@ -163,6 +163,15 @@ pub enum Error {
         /// Why it stopped.
         cause: crate::simulate::StopCause,
     },
+    /// A kernel failed on one state of a batch ([`crate::dynamics::batch`]): the index of
+    /// the state (0-based row of the batch) and the kernel's error.
+    #[error("state {state} of the batch: {source}")]
+    InState {
+        /// Index of the state in the batch.
+        state: usize,
+        /// The kernel's error on it.
+        source: Box<Error>,
+    },
     /// A URDF tree branches into several moving chains and no tip link was given to choose
     /// one (see [`crate::model::LoadOptions::tip`]).
     #[error("{file}: the tree branches at link '{link}' into several moving chains; the tips are {}: choose one of them as the tip link of the chain", crate::model::urdf::name_list(tips))]

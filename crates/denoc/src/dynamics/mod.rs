@@ -19,6 +19,7 @@
 //! chain through [`crate::Robot::parents`] (`parent(i) < i`: forward passes loop up, backward
 //! passes loop down). Joint i in code is joint i + 1 of the paper.
 
+pub mod batch;
 #[cfg(test)]
 mod branched;
 mod coriolis;

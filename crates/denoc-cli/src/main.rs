@@ -22,7 +22,6 @@ mod cmd;
 mod format;
 
 mod load;
-mod output;
 mod stdout;
 mod vector;
 mod warning;

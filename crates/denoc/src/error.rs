@@ -146,8 +146,9 @@ pub enum Error {
         /// What the operation needs.
         needed: String,
     },
-    /// Output could not be produced (serialization or drawing failed); a bug unless the data
-    /// were not finite.
+    /// Output could not be produced or written: serialization or drawing failed (a bug unless
+    /// the data were not finite), or [`crate::file::write_atomic`] could not write a file
+    /// (`what` is the path, `reason` the cause, e.g. the operating system's error).
     #[error("cannot write {what}: {reason}")]
     Output {
         /// What was being written.

@@ -22,6 +22,7 @@ pub mod bench;
 pub mod design;
 pub mod dynamics;
 pub mod error;
+pub mod file;
 pub mod json;
 pub mod linalg;
 pub mod model;

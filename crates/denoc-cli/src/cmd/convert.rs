@@ -1,7 +1,7 @@
 //! `denoc convert MODEL --to urdf|toml [--out FILE]`.
 
 use crate::format::{joints, triple};
-use crate::{output, warning};
+use crate::warning;
 use anyhow::bail;
 use denoc::model::{toml_format, urdf};
 use denoc::text::terminal_safe;
@@ -26,11 +26,11 @@ impl Format {
     }
 }
 
-/// Write `robot` in `to` format to `out` (by [`output::write`]: atomically over a file,
+/// Write `robot` in `to` format to `out` (by [`denoc::file::write_atomic`]: atomically over a file,
 /// streamed to a device) or to stdout.
 ///
 /// # Errors
-/// An `--out` whose extension names the other format, one [`output::write`] refuses (a
+/// An `--out` whose extension names the other format, one [`denoc::file::write_atomic`] refuses (a
 /// directory, a missing directory), an I/O error.
 pub fn run(robot: &Robot, to: Format, out: Option<&Path>) -> anyhow::Result<()> {
     if let Some(path) = out {
@@ -65,7 +65,7 @@ pub fn run(robot: &Robot, to: Format, out: Option<&Path>) -> anyhow::Result<()> 
     match out {
         None => print!("{text}"),
         Some(path) => {
-            output::write(path, text.as_bytes())?;
+            denoc::file::write_atomic(path, text.as_bytes())?;
             println!("wrote {} ({}, {})", terminal_safe(&path.display().to_string()), to.name(), joints(robot.dof()));
         }
     }

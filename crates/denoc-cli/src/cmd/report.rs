@@ -98,7 +98,7 @@ pub fn run(first: &Robot, other: Option<&Robot>, args: &ReportArgs) -> anyhow::R
         ..ReportOptions::default()
     };
     let html = render(first, other, &options).map_err(in_flags)?;
-    crate::output::write(&args.out, html.as_bytes())?;
+    denoc::file::write_atomic(&args.out, html.as_bytes())?;
     println!(
         "wrote {} ({} plots, {} KiB)",
         args.out.display(),

@@ -361,7 +361,7 @@ pub fn run(robot: &Robot, args: &SimulateArgs) -> anyhow::Result<()> {
             }
             OutFormat::Json => run.to_json().into_bytes(),
         };
-        crate::output::write(path, &bytes)?;
+        denoc::file::write_atomic(path, &bytes)?;
     }
     if args.json {
         let m = &outcome.metrics;

@@ -238,7 +238,7 @@ pub fn run(robot: &Robot, args: &SimplifyArgs) -> anyhow::Result<bool> {
     let mut written = None;
     if let (Some(path), Some(is_urdf), Some(new)) = (args.out.as_deref(), urdf_out, report.robot()) {
         let text = if is_urdf { urdf::to_string(new) } else { toml_format::to_string(new) };
-        crate::output::write(path, text.as_bytes())?;
+        denoc::file::write_atomic(path, text.as_bytes())?;
         written = Some(path.display().to_string());
     }
     if args.json {

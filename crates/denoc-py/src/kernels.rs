@@ -39,7 +39,7 @@ impl Robot {
             None => {
                 let mut out = vec![0.0; kernel.width(n)];
                 self.with_workspace(|ws| batch::batch_with(&self.robot, ws, kernel, &inputs, &mut out))
-                    .map_err(state_error)?;
+                    .map_err(one_state_error)?;
                 if matrix {
                     Ok(arrays::matrix(py, n, n, &out)?.into_any())
                 } else {
@@ -68,6 +68,14 @@ impl Robot {
                 Ok(array)
             }
         }
+    }
+}
+
+/// The error of a one-state call (run as a batch of one): the kernel's own.
+fn one_state_error(e: denoc::Error) -> PyErr {
+    match e {
+        denoc::Error::InState { source, .. } => errors::to_py(*source),
+        other => errors::to_py(other),
     }
 }
 

@@ -410,7 +410,7 @@ fn round(x: f64) -> String {
     format!("{}", (x * 1e3).round() / 1e3)
 }
 
-// TEMPORARY until denoc::file lands
-fn write_file(path: &std::path::Path, bytes: &[u8]) -> PyResult<()> {
-    std::fs::write(path, bytes).map_err(|e| errors::to_py(denoc::Error::Io { path: path.into(), source: e }))
+/// Write a file whole or not at all (the library's one atomic writer).
+pub(crate) fn write_file(path: &std::path::Path, bytes: &[u8]) -> PyResult<()> {
+    denoc::file::write_atomic(path, bytes).py()
 }

@@ -11,9 +11,32 @@ use crate::robot::Robot;
 use denoc::dynamics::batch::{self, Kernel};
 use numpy::{PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
+use std::sync::Mutex;
 
 /// Below this many states a batch runs on the calling thread (threads would cost more).
 const PARALLEL_STATES: usize = 128;
+
+/// The thread pool of this process's batches.
+///
+/// Not rayon's global pool: a process forked from one that used it (Python's
+/// `multiprocessing` and `concurrent.futures` fork on Linux) inherits the pool's state but
+/// none of its threads, and its first batch would wait for them forever. A pool belongs to
+/// the process that made it; a forked child makes its own (the parent's, unusable there, is
+/// left alone). `None` (run on the calling thread) if the pool cannot be made or another
+/// thread holds the lock at this instant.
+fn pool() -> Option<&'static rayon::ThreadPool> {
+    static POOL: Mutex<Option<(u32, &'static rayon::ThreadPool)>> = Mutex::new(None);
+    let pid = std::process::id();
+    let mut slot = POOL.try_lock().ok()?;
+    match *slot {
+        Some((owner, pool)) if owner == pid => Some(pool),
+        _ => {
+            let pool: &'static rayon::ThreadPool = Box::leak(Box::new(rayon::ThreadPoolBuilder::new().build().ok()?));
+            *slot = Some((pid, pool));
+            Some(pool)
+        }
+    }
+}
 
 impl Robot {
     /// Read the kernel's arguments, run it on one state or the batch, return NumPy arrays.
@@ -58,10 +81,11 @@ impl Robot {
                     let mut rw = typed.readwrite();
                     let out = rw.as_slice_mut()?;
                     let robot = &self.robot;
-                    let result = if rows < PARALLEL_STATES {
-                        self.with_workspace(|ws| batch::batch_with(robot, ws, kernel, &inputs, out))
-                    } else {
-                        py.detach(|| batch::batch(robot, kernel, &inputs, out))
+                    let result = match pool() {
+                        Some(pool) if rows >= PARALLEL_STATES => {
+                            py.detach(|| pool.install(|| batch::batch(robot, kernel, &inputs, out)))
+                        }
+                        _ => self.with_workspace(|ws| batch::batch_with(robot, ws, kernel, &inputs, out)),
                     };
                     result.map_err(state_error)?;
                 }

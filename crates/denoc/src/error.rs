@@ -100,7 +100,7 @@ pub enum Error {
         hint: Option<String>,
     },
     /// A symbol name is not one of the model's (or not one that may be used here).
-    #[error("unknown symbol '{name}'{}", if known.is_empty() { String::new() } else { format!(": the model's symbols are {}", known.join(", ")) })]
+    #[error("unknown symbol '{name}': {}", if known.is_empty() { "the model has no symbols".to_string() } else { format!("the model's symbols are {}", known.join(", ")) })]
     UnknownSymbol {
         /// The name given.
         name: String,

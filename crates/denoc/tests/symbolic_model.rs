@@ -486,12 +486,13 @@ fn parse_set_reads_name_value_and_rejects_bad_syntax() {
 #[test]
 fn unknown_duplicate_and_non_finite_values_are_errors() {
     let model = fig3();
-    let (line, msg) = parse_message(model.substitute(&[("a9".into(), 0.5)]));
-    assert_eq!(line, None);
-    assert!(
-        msg.starts_with("cannot set 'a9': the model has no symbol of that name (its symbols: a1, b1, m1, d1x"),
-        "{msg}"
-    );
+    match model.substitute(&[("a9".into(), 0.5)]) {
+        Err(Error::UnknownSymbol { name, known }) => {
+            assert_eq!(name, "a9");
+            assert_eq!(known[..4], ["a1", "b1", "m1", "d1x"]);
+        }
+        other => panic!("expected UnknownSymbol, got {other:?}"),
+    }
     let (_, msg) = parse_message(model.substitute(&[("a2".into(), 0.5), ("a2".into(), 0.6)]));
     assert_eq!(msg, "'a2' is set twice: give each symbol one value");
     let (_, msg) = parse_message(model.substitute(&[("a2".into(), f64::NAN)]));
@@ -499,12 +500,12 @@ fn unknown_duplicate_and_non_finite_values_are_errors() {
     // models without symbols
     let set = [("a2".to_string(), 0.5)];
     for name in ["ur5", "planar-2r", "puma560"] {
-        let (_, msg) = parse_message(model::load_spec_with_values(name, &Default::default(), &set));
-        assert_eq!(msg, "cannot set 'a2': the model has no symbols", "{name}");
+        let e = model::load_spec_with_values(name, &Default::default(), &set).unwrap_err();
+        assert_eq!(e.to_string(), "unknown symbol 'a2': the model has no symbols", "{name}");
     }
-    // the error names the model
+    // the error names the symbol and the model's symbols
     match model::load_spec_with_values(FIG3, &Default::default(), &[("zz".into(), 1.0)]) {
-        Err(e) => assert!(e.to_string().starts_with("bundled:saha2006-fig3-symbolic: cannot set 'zz'"), "{e}"),
+        Err(e) => assert!(e.to_string().starts_with("unknown symbol 'zz': the model's symbols are a1, b1"), "{e}"),
         Ok(_) => panic!("unknown symbol accepted"),
     }
     // a value that makes the arm invalid is a validation error

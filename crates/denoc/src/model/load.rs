@@ -187,20 +187,16 @@ pub fn load_spec(model: &str, options: &LoadOptions) -> Result<RobotSpec> {
 /// assert!(model::load_spec_with_values("ur5", &Default::default(), &set).is_err());
 /// ```
 pub fn load_spec_with_values(model: &str, options: &LoadOptions, values: &[(String, f64)]) -> Result<RobotSpec> {
-    let no_symbols = |source: &str| -> Result<()> {
+    let no_symbols = || -> Result<()> {
         match values.first() {
             None => Ok(()),
-            Some((name, _)) => Err(Error::Parse {
-                file: source.to_string(),
-                line: None,
-                message: format!("cannot set '{name}': the model has no symbols"),
-            }),
+            Some((name, _)) => Err(Error::UnknownSymbol { name: name.clone(), known: Vec::new() }),
         }
     };
     let tip = options.tip.as_deref();
     let spec = match resolve(model)? {
         Source::File { path, text, urdf: true } => {
-            no_symbols(&path)?;
+            no_symbols()?;
             return urdf::parse_str(&text, &path, tip);
         }
         Source::File { path, text, urdf: false } => toml_format::parse_str_with_values(&text, &path, values)?,
@@ -209,7 +205,7 @@ pub fn load_spec_with_values(model: &str, options: &LoadOptions, values: &[(Stri
             if let Some(text) = samples::toml_text(&name) {
                 toml_format::parse_str_with_values(text, &source, values)?
             } else {
-                no_symbols(&source)?;
+                no_symbols()?;
                 match (samples::urdf_text(&name), tip) {
                     (Some(text), Some(_)) => return urdf::parse_str(text, &source, tip),
                     _ => bundled_spec(&name)?,

@@ -552,8 +552,8 @@ pub(crate) struct Unresolved<'a> {
 /// One value per symbol: from `overrides`, else the default.
 ///
 /// # Errors
-/// [`Error::Parse`] naming `source`: a name in `overrides` that is not a symbol, a symbol
-/// set twice, a non-finite value, symbols left without a value (all listed, with the line of
+/// [`Error::UnknownSymbol`] for a name in `overrides` that is not a symbol; [`Error::Parse`]
+/// naming `source`: a symbol set twice, a non-finite value, symbols left without a value (all listed, with the line of
 /// the first one's first use).
 pub(crate) fn resolve_values(
     source: &str,
@@ -565,13 +565,8 @@ pub(crate) fn resolve_values(
     let mut set = vec![false; symbols.len()];
     for (name, v) in overrides {
         let Some(k) = symbols.iter().position(|s| s.name == name) else {
-            let message = if symbols.is_empty() {
-                format!("cannot set '{name}': the model has no symbols")
-            } else {
-                let known: Vec<&str> = symbols.iter().map(|s| s.name).collect();
-                format!("cannot set '{name}': the model has no symbol of that name (its symbols: {})", known.join(", "))
-            };
-            return Err(err(None, message));
+            let known = symbols.iter().map(|s| s.name.to_string()).collect();
+            return Err(Error::UnknownSymbol { name: name.clone(), known });
         };
         if set[k] {
             return Err(err(None, format!("'{name}' is set twice: give each symbol one value")));

@@ -8,6 +8,9 @@ mod arrays;
 mod errors;
 mod kernels;
 mod robot;
+mod simulate;
+mod simulation;
+mod simulation_text;
 
 use pyo3::prelude::*;
 
@@ -19,6 +22,9 @@ fn _denoc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(robot::loads, m)?)?;
     m.add_function(wrap_pyfunction!(robot::_unpickle_robot, m)?)?;
     m.add_function(wrap_pyfunction!(bundled_models, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
+    m.add_class::<simulation::Simulation>()?;
+    m.add_function(wrap_pyfunction!(simulation::_unpickle_simulation, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

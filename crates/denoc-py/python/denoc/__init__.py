@@ -13,7 +13,10 @@ Guide: docs/python.md of the repository.
 """
 
 from ._denoc import Robot, __version__, _unpickle_robot, bundled_models, load, loads
+from ._denoc import Simulation, _unpickle_simulation, simulate
 from ._problem import Problem
+
+import collections.abc as _collections_abc
 from .errors import (
     BranchingTreeError,
     ConflictError,
@@ -38,6 +41,8 @@ __all__ = [
     "load",
     "loads",
     "bundled_models",
+    "simulate",
+    "Simulation",
     "Problem",
     "Error",
     "ModelError",
@@ -57,3 +62,5 @@ __all__ = [
     "SimulationError",
     "__version__",
 ]
+
+_collections_abc.Mapping.register(Simulation)  # run["q"], keys(), items(), ...

@@ -50,8 +50,8 @@ pub use metrics::{
 };
 pub use record::{Event, EventKind, JointSeries, Trajectory};
 pub use scenario::{
-    controller, reference, run, Bandwidth, ControllerKind, Outcome, Scenario, TrajectoryKind, GAIN_SAMPLES, GAIN_SEED,
-    SETTLE_TIME,
+    controller, reference, run, run_with_model, Bandwidth, ControllerKind, Outcome, Scenario, TrajectoryKind,
+    GAIN_SAMPLES, GAIN_SEED, SETTLE_TIME,
 };
 pub use stop::StopCause;
 pub use trajectory::{

@@ -308,12 +308,45 @@ pub struct Outcome {
 /// assert!(out.metrics.peak_error.iter().all(|e| *e > 0.0 && *e < 0.5));
 /// ```
 pub fn run(plant: &Robot, gains_from: &Robot, scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Outcome> {
-    if gains_from.dof() != plant.dof() {
-        return Err(Error::DimensionMismatch {
-            what: format!("joints of the gain model '{}'", gains_from.name()),
-            expected: plant.dof(),
-            found: gains_from.dof(),
-        });
+    run_with_model(plant, plant, gains_from, scenario, progress)
+}
+
+/// [`run`] with a controller that believes the arm is `model`: the gravity of PD + gravity
+/// and the inverse dynamics of computed torque come from `model` (pass the plant for a
+/// matched model, as [`run`] does), the motion from `plant`. A model with other masses than
+/// the plant shows what a wrong model costs in tracking.
+///
+/// # Errors
+/// As [`run`]; [`Error::DimensionMismatch`] when `model` or `gains_from` has another number
+/// of joints than the plant.
+///
+/// ```
+/// use denoc::simulate::{run, run_with_model, ControllerKind, Scenario};
+/// let robot = denoc::model::bundled("saha2006-fig3").unwrap();
+/// let mut spec = robot.to_spec();
+/// spec.links.iter_mut().for_each(|l| l.inertial.mass *= 1.5); // masses 50 % too high
+/// let wrong = denoc::Robot::new(spec).unwrap();
+/// let s = Scenario { controller: ControllerKind::ComputedTorque, ..Default::default() };
+/// let matched = run(&robot, &robot, &s, &mut |_| {}).unwrap();
+/// let mismatched = run_with_model(&robot, &wrong, &robot, &s, &mut |_| {}).unwrap();
+/// let worst = |m: &[f64]| m.iter().cloned().fold(0.0, f64::max);
+/// assert!(worst(&mismatched.metrics.peak_error) > 100.0 * worst(&matched.metrics.peak_error));
+/// ```
+pub fn run_with_model(
+    plant: &Robot,
+    model: &Robot,
+    gains_from: &Robot,
+    scenario: &Scenario,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Outcome> {
+    for (role, other) in [("controller model", model), ("gain model", gains_from)] {
+        if other.dof() != plant.dof() {
+            return Err(Error::DimensionMismatch {
+                what: format!("joints of the {role} '{}'", other.name()),
+                expected: plant.dof(),
+                found: other.dof(),
+            });
+        }
     }
     let reference = reference(plant, scenario)?;
     let options = SimulationOptions {
@@ -329,7 +362,7 @@ pub fn run(plant: &Robot, gains_from: &Robot, scenario: &Scenario, progress: &mu
     } else {
         vec![0.0; plant.dof()]
     };
-    let mut control = controller(plant, scenario.controller, &inertia, scenario.bandwidth)?;
+    let mut control = controller(model, scenario.controller, &inertia, scenario.bandwidth)?;
     let qd0 = scenario.initial_velocity.clone().unwrap_or_else(|| vec![0.0; plant.dof()]);
     let trajectory =
         simulate_with_progress(plant, control.as_mut(), &reference, reference.start(), &qd0, &options, progress)?;

@@ -241,7 +241,8 @@ pub fn simulate(
     let kind = controller_kind(controller)?;
     let path = trajectory_kind(trajectory)
         .ok_or_else(|| errors::option("trajectory", trajectory, &format!("must be {TRAJECTORIES}")))?;
-    let method = Integrator { name: integrator.to_string(), step, rtol, atol, initial_step, max_step, max_steps }.method()?;
+    let method =
+        Integrator { name: integrator.to_string(), step, rtol, atol, initial_step, max_step, max_steps }.method()?;
     let scenario = Scenario {
         controller: kind,
         trajectory: path,

@@ -211,6 +211,10 @@ impl Integrator {
     omega = Bandwidth::default().omega, zeta = Bandwidth::default().zeta, no_torque_limits = false,
     model = None, gains_from = None
 ))]
+#[pyo3(text_signature = "(robot, *, controller=\"pd\", trajectory=\"demo\", from_=None, to=None, from_qd=None, \
+    move_time=2.0, duration=None, integrator=\"dopri5\", step=None, rtol=None, atol=None, initial_step=None, \
+    max_step=None, max_steps=None, output_step=0.01, omega=10.0, zeta=1.0, no_torque_limits=False, model=None, \
+    gains_from=None)")]
 #[allow(clippy::too_many_arguments)] // the CLI's flags, one keyword each
 pub fn simulate(
     py: Python<'_>,

@@ -167,6 +167,7 @@ impl Simulation {
         KEYS.iter().map(|k| Ok((*k, self.__getitem__(py, k)?))).collect()
     }
 
+    /// Iterate over the series names (as :meth:`keys`).
     fn __iter__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         PyList::new(py, KEYS)?.try_iter().map(Bound::into_any)
     }
@@ -176,6 +177,7 @@ impl Simulation {
         KEYS.len()
     }
 
+    /// Whether ``key`` is a series name.
     fn __contains__(&self, key: &Bound<'_, PyAny>) -> bool {
         key.extract::<String>().is_ok_and(|k| KEYS.contains(&k.as_str()))
     }
@@ -325,6 +327,7 @@ impl Simulation {
         }
     }
 
+    /// Pickle through the arrays' exact bytes and the run's events, statistics and metrics.
     fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
         let run = self.run();
         let state = PyDict::new(py);
@@ -350,6 +353,7 @@ impl Simulation {
         PyTuple::new(py, [f.into_any(), PyTuple::new(py, [state])?.into_any()])
     }
 
+    /// A one-line description: arm, controller, trajectory, samples, duration.
     fn __repr__(&self) -> String {
         format!(
             "<denoc.Simulation '{}' {}: {} samples over {} s>",

@@ -324,3 +324,13 @@ def test_the_gil_is_released_while_integrating():
     span = ticks[-1] - ticks[0]
     assert len(ticks) > 20 and span > 0.05
     assert np.diff(ticks).max() < 0.5 * span
+
+
+def test_the_documented_defaults_are_the_defaults(runs):
+    import inspect
+
+    defaults = {k: p.default for k, p in inspect.signature(denoc.simulate).parameters.items()
+                if p.default is not inspect.Parameter.empty and p.default is not None}
+    assert defaults["move_time"] == 2.0 and defaults["omega"] == 10.0 and defaults["zeta"] == 1.0
+    spelled = denoc.simulate(ARM, **defaults)
+    assert spelled.to_csv() == runs["pd"].to_csv()

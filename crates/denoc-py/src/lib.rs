@@ -4,6 +4,7 @@
 //! (`arrays`), the library's errors as the exceptions of `denoc.errors` (`errors`), and one
 //! Python class or function per library capability.
 
+mod analysis;
 mod arrays;
 mod errors;
 mod kernels;
@@ -19,6 +20,10 @@ fn _denoc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(robot::loads, m)?)?;
     m.add_function(wrap_pyfunction!(robot::_unpickle_robot, m)?)?;
     m.add_function(wrap_pyfunction!(bundled_models, m)?)?;
+    m.add_class::<analysis::Analysis>()?;
+    m.add_class::<analysis::Element>()?;
+    m.add_function(wrap_pyfunction!(analysis::analyze, m)?)?;
+    m.add_function(wrap_pyfunction!(analysis::_unpickle_analysis, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

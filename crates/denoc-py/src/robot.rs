@@ -78,7 +78,7 @@ fn symbolic_text(text: &str, source: &str) -> Option<(String, String)> {
     (!model.symbols.is_empty()).then(|| (text.to_string(), source.to_string()))
 }
 
-fn set_values(set: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<(String, f64)>> {
+pub(crate) fn set_values(set: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<(String, f64)>> {
     let mut out = Vec::new();
     if let Some(d) = set {
         for (k, v) in d.iter() {

@@ -114,6 +114,50 @@ fn non_finite(x: f64) -> Option<String> {
     }
 }
 
+/// A memory size as people write it: `4G`, `500M`, `64K`, `1T` (powers of 1024), `512B` or a
+/// plain number of bytes; a fraction is allowed (`1.5G`). The one parser of `--max-memory`
+/// and of the Python package's `max_memory=`.
+///
+/// # Errors
+/// [`crate::Error::InvalidOption`] (what `"memory size"`) for an unknown unit, a text that is
+/// not a number, or a size below 1 byte or past 16 EiB.
+///
+/// ```
+/// use denoc::text::parse_memory_size;
+/// assert_eq!(parse_memory_size("4G").unwrap(), 4 << 30);
+/// assert_eq!(parse_memory_size("500m").unwrap(), 500 << 20);
+/// assert_eq!(parse_memory_size("1024").unwrap(), 1024);
+/// assert!(parse_memory_size("12X").is_err() && parse_memory_size("0").is_err());
+/// ```
+pub fn parse_memory_size(text: &str) -> crate::Result<u64> {
+    let refuse = |reason: String| crate::Error::InvalidOption {
+        what: "memory size".to_string(),
+        value: text.to_string(),
+        reason,
+    };
+    let t = text.trim();
+    let (digits, shift) = match t.char_indices().last() {
+        Some((i, c)) if c.is_ascii_alphabetic() => {
+            let shift = match c.to_ascii_uppercase() {
+                'K' => 10,
+                'M' => 20,
+                'G' => 30,
+                'T' => 40,
+                'B' => 0,
+                _ => return Err(refuse(format!("'{text}': the unit must be K, M, G or T (powers of 1024)"))),
+            };
+            (&t[..i], shift)
+        }
+        _ => (t, 0),
+    };
+    let value: f64 = digits.trim().parse().map_err(|_| refuse(format!("'{text}' is not a size such as 4G or 500M")))?;
+    let bytes = value * (1u64 << shift) as f64;
+    if !(bytes.is_finite() && bytes >= 1.0 && bytes < u64::MAX as f64) {
+        return Err(refuse(format!("'{text}' is not a size between 1 byte and 16 EiB")));
+    }
+    Ok(bytes as u64)
+}
+
 /// Text safe inside XML character data and attribute values (`& < > " '` as entities).
 /// Characters XML 1.0 forbids (C0 controls other than tab, newline and carriage return) are
 /// not representable at all: check names with [`control_character`] before writing them.

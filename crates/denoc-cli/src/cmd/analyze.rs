@@ -31,29 +31,12 @@ pub struct AnalyzeArgs {
     max_memory: Option<u64>,
 }
 
-/// `4G`, `500M`, `64K`, `1T` or a plain number of bytes.
+/// `4G`, `500M`, `64K`, `1T` or a plain number of bytes ([`denoc::text::parse_memory_size`]).
 fn memory_arg(text: &str) -> Result<u64, String> {
-    let t = text.trim();
-    let (digits, shift) = match t.char_indices().last() {
-        Some((i, c)) if c.is_ascii_alphabetic() => {
-            let shift = match c.to_ascii_uppercase() {
-                'K' => 10,
-                'M' => 20,
-                'G' => 30,
-                'T' => 40,
-                'B' => 0,
-                _ => return Err(format!("'{text}': the unit must be K, M, G or T (powers of 1024)")),
-            };
-            (&t[..i], shift)
-        }
-        _ => (t, 0),
-    };
-    let value: f64 = digits.trim().parse().map_err(|_| format!("'{text}' is not a size such as 4G or 500M"))?;
-    let bytes = value * (1u64 << shift) as f64;
-    if !(bytes.is_finite() && bytes >= 1.0 && bytes < u64::MAX as f64) {
-        return Err(format!("'{text}' is not a size between 1 byte and 16 EiB"));
-    }
-    Ok(bytes as u64)
+    denoc::text::parse_memory_size(text).map_err(|e| match e {
+        denoc::Error::InvalidOption { reason, .. } => reason,
+        other => other.to_string(),
+    })
 }
 
 fn set_arg(text: &str) -> Result<(String, f64), String> {

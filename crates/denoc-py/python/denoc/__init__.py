@@ -13,6 +13,8 @@ Guide: docs/python.md of the repository.
 """
 
 from ._denoc import Robot, __version__, _unpickle_robot, bundled_models, load, loads
+from ._analysis import Condition, Conditions
+from ._denoc import Analysis, Element, analyze
 from ._problem import Problem
 from .errors import (
     BranchingTreeError,
@@ -39,6 +41,11 @@ __all__ = [
     "loads",
     "bundled_models",
     "Problem",
+    "analyze",
+    "Analysis",
+    "Element",
+    "Conditions",
+    "Condition",
     "Error",
     "ModelError",
     "UnknownModelError",

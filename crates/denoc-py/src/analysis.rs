@@ -10,7 +10,7 @@ use crate::errors::{self, IntoPy};
 use crate::robot::{set_values, Robot};
 use denoc::analysis::symbolic::DEFAULT_MAX_MEMORY_BYTES;
 use denoc::analysis::{self as lib, AnalyzeOptions, SymbolicAnalysis, SymbolicOptions, Target};
-use denoc::model::{load_spec_with_values, toml_format, LoadOptions, SymbolicModel};
+use denoc::model::{load_spec_with_values, LoadOptions, SymbolicModel};
 use denoc::spatial::JointKind;
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
@@ -89,62 +89,69 @@ fn merged(first: &[(String, f64)], later: &[(String, f64)]) -> Vec<(String, f64)
     out
 }
 
+/// Refuse a name in `set` that is not a symbol of the model (before anything runs).
+fn check_names(model: &SymbolicModel, set: &[(String, f64)]) -> PyResult<()> {
+    match set.iter().find(|(n, _)| model.symbol(n).is_none()) {
+        Some((name, _)) => Err(errors::to_py(denoc::Error::UnknownSymbol {
+            name: name.clone(),
+            known: model.symbols.iter().map(|s| s.name.clone()).collect(),
+        })),
+        None => Ok(()),
+    }
+}
+
 /// The numeric arm and the symbolic model of the input (a Robot or a model text), the
-/// values of the symbols, as the CLI reads them.
+/// values of the symbols, as the CLI reads them. On the symbolic route a model without
+/// symbols gets its inertial parameters as symbols here.
 fn resolve(
     robot: &Bound<'_, PyAny>,
     tip: Option<String>,
     set: &[(String, f64)],
     symbolic: bool,
 ) -> PyResult<(Option<denoc::Robot>, SymbolicModel, Vec<(String, f64)>)> {
-    if let Ok(r) = robot.cast::<Robot>() {
-        let r = r.get();
-        if let Some(tip) = tip {
-            return Err(errors::to_py(denoc::Error::Conflict {
-                what: format!("tip link '{tip}'"),
-                reason: "a loaded Robot is a serial chain already (give tip= to denoc.load)".into(),
-            }));
-        }
-        let set = merged(&r.set, set);
-        let model = r.symbolic_model()?;
-        let arm = match &r.symbolic {
-            _ if set == r.set => Some(r.robot.clone()),
-            Some((text, source)) => {
-                let spec = toml_format::parse_str_with_values(text, source, &set).py()?;
-                Some(denoc::Robot::new(spec).py()?)
+    let loaded = robot.cast::<Robot>().ok();
+    let (mut model, set, name) = match &loaded {
+        Some(r) => {
+            let r = r.get();
+            if let Some(tip) = tip.as_ref() {
+                return Err(errors::to_py(denoc::Error::Conflict {
+                    what: format!("tip link '{tip}'"),
+                    reason: "a loaded Robot is a serial chain already (give tip= to denoc.load)".into(),
+                }));
             }
-            None if symbolic => None, // the unknown name is reported by the analysis
-            None => {
-                let name = set.first().map_or(String::new(), |(n, _)| n.clone());
-                return Err(errors::to_py(denoc::Error::UnknownSymbol { name, known: Vec::new() }));
-            }
-        };
-        return Ok((arm, model, set));
-    }
-    let name: String = robot.extract().map_err(|_| {
-        errors::input("robot", "a denoc.Robot or a model name or path".into(), robot.get_type().to_string(), {
-            "analyze: robot must be a denoc.Robot or a model name or path".into()
-        })
-    })?;
-    let options = LoadOptions { tip };
-    let model = SymbolicModel::load(&name, &options).py()?;
-    let arm = if symbolic {
-        if model.missing().is_empty() {
-            Some(model.substitute(set).py()?)
-        } else {
-            None
+            (r.symbolic_model()?, merged(&r.set, set), None)
         }
-    } else {
-        Some(denoc::Robot::new(load_spec_with_values(&name, &options, set).py()?).py()?)
+        None => {
+            let name: String = robot.extract().map_err(|_| {
+                let found = robot.get_type().to_string();
+                let message = "analyze: robot must be a denoc.Robot or a model name or path".to_string();
+                errors::input("robot", "a denoc.Robot or a model name or path".into(), found, message)
+            })?;
+            let options = LoadOptions { tip: tip.clone() };
+            (SymbolicModel::load(&name, &options).py()?, set.to_vec(), Some((name, options)))
+        }
     };
-    Ok((arm, model, set.to_vec()))
+    if symbolic && model.symbols.is_empty() {
+        model.make_all_inertial_symbolic().py()?;
+    }
+    check_names(&model, &set)?;
+    let arm = match (&loaded, name) {
+        (Some(r), _) if set == r.get().set => Some(r.get().robot.clone()),
+        (None, Some((name, options))) if !symbolic => {
+            Some(denoc::Robot::new(load_spec_with_values(&name, &options, &set).py()?).py()?)
+        }
+        // the values must make a valid arm (e.g. no mass set to 0), as the CLI checks
+        _ if model.missing().is_empty() => Some(model.substitute(&set).py()?),
+        _ => None,
+    };
+    Ok((arm, model, set))
 }
 
 /// Run the analysis of the resolved input.
 fn run(
     py: Python<'_>,
     arm: Option<denoc::Robot>,
-    mut model: SymbolicModel,
+    model: SymbolicModel,
     set: Vec<(String, f64)>,
     symbolic: bool,
     max_memory: u64,
@@ -152,9 +159,6 @@ fn run(
 ) -> PyResult<Inner> {
     let result = py.detach(|| -> denoc::Result<(Route, serde_json::Value)> {
         if symbolic {
-            if model.symbols.is_empty() {
-                model.make_all_inertial_symbolic()?;
-            }
             let options = SymbolicOptions { set: set.clone(), max_memory_bytes: max_memory };
             let a = lib::analyze_symbolic(&model, &options)?;
             let json = a.to_json();
@@ -292,20 +296,13 @@ impl Analysis {
     }
 
     /// The model's symbols and their values as a dict: the value given in ``set`` (or when
-    /// the Robot was loaded), else the model's default, else ``None``. Substitute these into
+    /// the Robot was loaded), else the model's default, else ``None``. On the symbolic route
+    /// a model without symbols has those the analysis made (m1, d1x, ... = the arm's numbers). Substitute these into
     /// :meth:`Element.to_sympy` to get numbers.
     #[getter]
     fn symbols<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
-        let symbolic_route = self.symbolic();
-        let model = &self.inner.model;
-        let mut names: Vec<(String, Option<f64>)> = model.symbols.iter().map(|s| (s.name.clone(), s.default)).collect();
-        if symbolic_route && names.is_empty() {
-            // the symbols made by the analysis: the arm's own numbers
-            let mut m = model.clone();
-            m.make_all_inertial_symbolic().py()?;
-            names = m.symbols.iter().map(|s| (s.name.clone(), s.default)).collect();
-        }
+        let names = self.inner.model.symbols.iter().map(|s| (s.name.clone(), s.default));
         for (name, default) in names {
             let given = self.inner.set.iter().find(|(n, _)| *n == name).map(|(_, v)| *v);
             d.set_item(name, given.or(default))?;

@@ -18,7 +18,7 @@ class Conditions:
     """
 
     text: str
-    latex: str
+    latex: str = field(repr=False)
     clauses: List[List[str]] = field(default_factory=list)
     assumed_nonzero: List[str] = field(default_factory=list)
     possible: bool = True
@@ -38,8 +38,8 @@ class Condition:
 
     target: str
     text: str
-    latex: Optional[str] = None
-    conditions: Optional[Conditions] = None
+    latex: Optional[str] = field(default=None, repr=False)
+    conditions: Optional[Conditions] = field(default=None, repr=False)
 
     def __str__(self) -> str:
         return f"{self.target}: {self.text}"

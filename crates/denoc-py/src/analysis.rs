@@ -19,8 +19,8 @@ use std::sync::Arc;
 
 /// The library's result of one route.
 pub(crate) enum Route {
-    Numeric(lib::Analysis),
-    Symbolic(SymbolicAnalysis),
+    Numeric(Box<lib::Analysis>),
+    Symbolic(Box<SymbolicAnalysis>),
 }
 
 /// Everything an `Analysis` and its elements read, shared.
@@ -89,6 +89,9 @@ fn merged(first: &[(String, f64)], later: &[(String, f64)]) -> Vec<(String, f64)
     out
 }
 
+/// The numeric arm (if any), the symbolic model and the values of the symbols.
+type Resolved = (Option<denoc::Robot>, SymbolicModel, Vec<(String, f64)>);
+
 /// Refuse a name in `set` that is not a symbol of the model (before anything runs).
 fn check_names(model: &SymbolicModel, set: &[(String, f64)]) -> PyResult<()> {
     match set.iter().find(|(n, _)| model.symbol(n).is_none()) {
@@ -103,12 +106,7 @@ fn check_names(model: &SymbolicModel, set: &[(String, f64)]) -> PyResult<()> {
 /// The numeric arm and the symbolic model of the input (a Robot or a model text), the
 /// values of the symbols, as the CLI reads them. On the symbolic route a model without
 /// symbols gets its inertial parameters as symbols here.
-fn resolve(
-    robot: &Bound<'_, PyAny>,
-    tip: Option<String>,
-    set: &[(String, f64)],
-    symbolic: bool,
-) -> PyResult<(Option<denoc::Robot>, SymbolicModel, Vec<(String, f64)>)> {
+fn resolve(robot: &Bound<'_, PyAny>, tip: Option<String>, set: &[(String, f64)], symbolic: bool) -> PyResult<Resolved> {
     let loaded = robot.cast::<Robot>().ok();
     let (mut model, set, name) = match &loaded {
         Some(r) => {
@@ -162,13 +160,13 @@ fn run(
             let options = SymbolicOptions { set: set.clone(), max_memory_bytes: max_memory };
             let a = lib::analyze_symbolic(&model, &options)?;
             let json = a.to_json();
-            Ok((Route::Symbolic(a), json))
+            Ok((Route::Symbolic(Box::new(a)), json))
         } else {
             let arm = arm.as_ref().expect("the numeric route has an arm");
             let a = lib::analyze(arm, &AnalyzeOptions { conditions, ..Default::default() })?;
             let json = serde_json::from_str(&a.to_json()?)
                 .map_err(|e| denoc::Error::Output { what: "analysis JSON".into(), reason: e.to_string() })?;
-            Ok((Route::Numeric(a), json))
+            Ok((Route::Numeric(Box::new(a)), json))
         }
     });
     let (route, json) = result.py()?;

@@ -4,6 +4,7 @@
 //! (`arrays`), the library's errors as the exceptions of `denoc.errors` (`errors`), and one
 //! Python class or function per library capability.
 
+mod analysis;
 mod arrays;
 mod errors;
 mod kernels;
@@ -25,6 +26,10 @@ fn _denoc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
     m.add_class::<simulation::Simulation>()?;
     m.add_function(wrap_pyfunction!(simulation::_unpickle_simulation, m)?)?;
+    m.add_class::<analysis::Analysis>()?;
+    m.add_class::<analysis::Element>()?;
+    m.add_function(wrap_pyfunction!(analysis::analyze, m)?)?;
+    m.add_function(wrap_pyfunction!(analysis::_unpickle_analysis, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

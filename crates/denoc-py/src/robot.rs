@@ -21,8 +21,8 @@ pub struct Robot {
     pub robot: denoc::Robot,
     /// The arm as read (the frame its file writes the mass properties in, its DH table).
     pub spec: RobotSpec,
-    /// The text of a TOML model that names symbols (the exact analysis reads them), with its
-    /// source; `None` for a model without symbols.
+    /// The text of a TOML model, with its source: the exact analysis reads the model's
+    /// symbols and DH frames from it, as `denoc analyze --symbolic` does; `None` for a URDF.
     pub symbolic: Option<(String, String)>,
     /// The values given to symbols when it was loaded.
     pub set: Vec<(String, f64)>,
@@ -72,13 +72,13 @@ impl Robot {
     }
 }
 
-/// The text of a TOML model with symbols, else `None`.
+/// The text of a TOML model that reads as a symbolic model, else `None`.
 fn symbolic_text(text: &str, source: &str) -> Option<(String, String)> {
-    let model = SymbolicModel::from_toml_str(text, source).ok()?;
-    (!model.symbols.is_empty()).then(|| (text.to_string(), source.to_string()))
+    SymbolicModel::from_toml_str(text, source).ok()?;
+    Some((text.to_string(), source.to_string()))
 }
 
-fn set_values(set: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<(String, f64)>> {
+pub(crate) fn set_values(set: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<(String, f64)>> {
     let mut out = Vec::new();
     if let Some(d) = set {
         for (k, v) in d.iter() {
@@ -322,7 +322,7 @@ impl Robot {
     fn symbols<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
         if self.symbolic.is_some() {
-            let m = self.symbolic_model()?;
+            let m = self.symbolic_model()?; // no symbols: an empty dict
             for s in &m.symbols {
                 let given = self.set.iter().find(|(n, _)| *n == s.name).map(|(_, v)| *v);
                 d.set_item(&s.name, given.or(s.default))?;
@@ -342,14 +342,17 @@ impl Robot {
     /// The same arm with other values for its named symbols (a TOML model with symbols).
     #[pyo3(signature = (**values))]
     fn with_values(&self, values: Option<&Bound<'_, PyDict>>) -> PyResult<Robot> {
+        let values = set_values(values)?;
         let Some((text, source)) = &self.symbolic else {
-            return Err(errors::to_py(denoc::Error::Conflict {
-                what: "with_values".into(),
-                reason: format!("the model {} has no named symbols", self.robot.source()),
-            }));
+            return match values.first() {
+                Some((name, _)) => {
+                    Err(errors::to_py(denoc::Error::UnknownSymbol { name: name.clone(), known: Vec::new() }))
+                }
+                None => Ok(Robot::from_spec(self.spec.clone(), None, self.set.clone())?),
+            };
         };
         let mut set = self.set.clone();
-        for (name, value) in set_values(values)? {
+        for (name, value) in values {
             set.retain(|(n, _)| *n != name);
             set.push((name, value));
         }

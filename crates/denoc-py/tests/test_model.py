@@ -114,9 +114,11 @@ def test_symbols_of_a_toml_model():
     with pytest.raises(denoc.UnknownSymbolError) as e:
         fig3.with_values(a9=1.0)
     assert e.value.name == "a9" and "a2" in e.value.known and "a9" in str(e.value)
-    with pytest.raises(denoc.ConflictError):
-        denoc.load("ur5").with_values(a2=1.0)
-    assert denoc.load("ur5").symbols == {}
+    for plain in ("ur5", "puma560"):  # a URDF, a TOML model without symbols
+        with pytest.raises(denoc.UnknownSymbolError) as e:
+            denoc.load(plain).with_values(a2=1.0)
+        assert e.value.known == [] and "no symbols" in str(e.value)
+        assert denoc.load(plain).symbols == {}
 
 
 @pytest.mark.parametrize("name", ["ur5", "puma560", "saha2006-fig3-symbolic", "stanford"])

@@ -14,6 +14,8 @@ Guide: docs/python.md of the repository.
 
 from ._denoc import Robot, __version__, _unpickle_robot, bundled_models, load, loads
 from ._denoc import Simulation, _unpickle_simulation, simulate
+from ._analysis import Condition, Conditions
+from ._denoc import Analysis, Element, analyze
 from ._problem import Problem
 
 import collections.abc as _collections_abc
@@ -44,6 +46,11 @@ __all__ = [
     "simulate",
     "Simulation",
     "Problem",
+    "analyze",
+    "Analysis",
+    "Element",
+    "Conditions",
+    "Condition",
     "Error",
     "ModelError",
     "UnknownModelError",

@@ -1,19 +1,13 @@
-//! The CLI's own argument parsers of `simplify` (`--link`, `--com-box`, `--com-ellipsoid`,
+//! The argument parsers of `simplify` (`--link`, `--com-box`, `--com-ellipsoid`,
 //! `--max-added-mass`, `--weight`, `--joints`, `--elements`, `--lump`, `--lump-at`, `--target`):
-//! `crates/denoc-cli/src/cmd/simplify/args.rs`, included as it is (the CLI is a binary crate),
-//! with the vector parser it uses. The first byte picks the parser. Joints and links come out
+//! the library's `denoc::design::simplify::options` (shared with the Python package), with
+//! the vector parser it uses. The first byte picks the parser. Joints and links come out
 //! 1-based, ranges ascending, lists of numbers finite, and every refusal has a message.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
 
-#[path = "../../crates/denoc-cli/src/vector.rs"]
-#[allow(dead_code)]
-mod vector;
-
-#[path = "../../crates/denoc-cli/src/cmd/simplify/args.rs"]
-#[allow(dead_code)]
-mod args;
+use denoc::design::simplify::options as args;
 
 fn refused(message: String) {
     assert!(!message.trim().is_empty(), "a refusal without a message");

@@ -1,26 +1,9 @@
 //! Joint-space vectors on the command line: comma-separated finite numbers.
 
-/// Parse `"0.1,-0.5, 2"` into numbers. Used as a clap value parser, so a bad vector is a
-/// usage error (exit 2) naming the option. The length is checked against the model later.
-pub fn parse(text: &str) -> Result<Vec<f64>, String> {
-    if text.trim().is_empty() {
-        return Err("no numbers given: write comma-separated values such as 0.1,-0.5".to_string());
-    }
-    text.split(',')
-        .enumerate()
-        .map(|(i, item)| {
-            let item = item.trim();
-            let x: f64 = item.parse().map_err(|_| {
-                format!("value {} ('{item}') is not a number: write comma-separated values such as 0.1,-0.5", i + 1)
-            })?;
-            if x.is_finite() {
-                Ok(x)
-            } else {
-                Err(format!("value {} ('{item}') is not a finite number", i + 1))
-            }
-        })
-        .collect()
-}
+/// Parse `"0.1,-0.5, 2"` into numbers ([`denoc::text::parse_numbers`]). Used as a clap value
+/// parser, so a bad vector is a usage error (exit 2) naming the option. The length is checked
+/// against the model later.
+pub use denoc::text::parse_numbers as parse;
 
 #[cfg(test)]
 mod tests {

@@ -189,6 +189,34 @@ pub fn truncated(text: &str, max_chars: usize) -> String {
     }
 }
 
+/// Comma-separated finite numbers, `"0.1,-0.5, 2"` → `[0.1, -0.5, 2.0]`: the one reader of
+/// the number lists of the command line and of the Python keyword arguments given as text.
+/// The message of a refusal names the item.
+///
+/// ```
+/// assert_eq!(denoc::text::parse_numbers("0.1,-0.5, 2").unwrap(), [0.1, -0.5, 2.0]);
+/// assert!(denoc::text::parse_numbers("1,nan").is_err());
+/// ```
+pub fn parse_numbers(text: &str) -> Result<Vec<f64>, String> {
+    if text.trim().is_empty() {
+        return Err("no numbers given: write comma-separated values such as 0.1,-0.5".to_string());
+    }
+    text.split(',')
+        .enumerate()
+        .map(|(i, item)| {
+            let item = item.trim();
+            let x: f64 = item.parse().map_err(|_| {
+                format!("value {} ('{item}') is not a number: write comma-separated values such as 0.1,-0.5", i + 1)
+            })?;
+            if x.is_finite() {
+                Ok(x)
+            } else {
+                Err(format!("value {} ('{item}') is not a finite number", i + 1))
+            }
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

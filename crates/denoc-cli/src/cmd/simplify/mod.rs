@@ -6,13 +6,12 @@
 
 use crate::MODEL_HELP;
 use anyhow::bail;
-use denoc::design::{
-    simplify, AlternativeRequest, ComEllipsoid, LinkRule, Lump, SimplifyReport, SimplifyRequest, SimplifyTarget,
-};
+pub(super) use denoc::design::simplify::options::options_text;
+use denoc::design::simplify::options::SimplifyOptions;
+use denoc::design::{simplify, SimplifyReport, SimplifyRequest, SimplifyTarget};
 use denoc::model::{toml_format, urdf};
 use denoc::{Error, Robot};
 use serde_json::Value;
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// A matrix of the library (nalgebra, not a dependency of the CLI) as nested rows.
@@ -126,104 +125,32 @@ fn out_format(path: &Path) -> anyhow::Result<bool> {
     }
 }
 
-/// The library request of the arguments, checked against the arm (0-based from here on).
+/// The library request of the arguments, checked against the arm
+/// ([`SimplifyOptions::request`]; 0-based from there on).
 ///
 /// # Errors
 /// A lump that does not end at the last joint, `--lump-at` of the wrong length, a joint or
-/// link the arm the target is posed on does not have.
+/// link the arm the target is posed on does not have: the flag, its value and why.
 fn request(robot: &Robot, args: &SimplifyArgs) -> anyhow::Result<SimplifyRequest> {
-    let n = robot.dof();
-    let mut req = SimplifyRequest::new(args.target);
-    let posed = match args.lump {
-        Some(r) => {
-            if r.last != n {
-                let hint = if r.first <= n {
-                    format!(" (e.g. --lump {})", LumpRange { first: r.first, last: n })
-                } else {
-                    String::new()
-                };
-                bail!("--lump {r}: the locked joints must run to the last joint, {n}, of {}{hint}", robot.name());
-            }
-            let locked = n + 1 - r.first;
-            let at = args.lump_at.as_ref().map_or_else(|| vec![0.0; locked], |a| a.0.clone());
-            if at.len() != locked {
-                bail!(
-                    "--lump-at: {} value(s) given for the {locked} locked joint(s) {r}: give one value per joint",
-                    at.len()
-                );
-            }
-            req.lump = Some(Lump { keep: r.first - 1, at });
-            r.first - 1
-        }
-        None => n,
+    let options = SimplifyOptions {
+        joints: args.joints.clone(),
+        elements: args.elements.clone(),
+        lump: args.lump,
+        lump_at: args.lump_at.clone(),
+        link: args.link.clone(),
+        com_box: args.com_box.clone(),
+        com_ellipsoid: args.com_ellipsoid.clone(),
+        max_added_mass: args.max_added_mass.clone(),
+        weight: args.weight.clone(),
+        counter_masses_only: args.counter_masses_only,
+        free: args.free,
+        reach_factor: args.reach_factor,
+        samples: usize::try_from(args.samples).unwrap_or(usize::MAX),
+        seed: args.seed,
     };
-    let posed_on = |what: &str| match args.lump {
-        Some(r) => format!("with --lump {r} the target is posed on {what}s 1-{posed}"),
-        None => format!("{} has {n} {what}{}", robot.name(), if n == 1 { "" } else { "s" }),
-    };
-    if let Some(list) = &args.joints {
-        if let Some(&(_, hi)) = list.ranges.iter().find(|&&(_, hi)| hi > posed) {
-            bail!("--joints {}: joint {hi} does not exist: {}", list.text, posed_on("joint"));
-        }
-        let mut joints: Vec<usize> = list.ranges.iter().flat_map(|&(lo, hi)| (lo - 1)..hi).collect();
-        joints.sort_unstable();
-        joints.dedup();
-        req.joints = Some(joints);
-    }
-    if let Some(list) = &args.elements {
-        if let Some(&(r, c)) = list.pairs.iter().find(|&&(r, c)| r.max(c) > posed) {
-            bail!("--elements {}: element {r}:{c} does not exist: {}", list.text, posed_on("joint"));
-        }
-        req.elements = Some(list.pairs.iter().map(|&(r, c)| (r - 1, c - 1)).collect());
-    }
-    // every link any option names, checked, then one rule per link
-    let named = args
-        .link
-        .iter()
-        .map(|p| ("--link", p.link, &p.text))
-        .chain(args.com_box.iter().map(|p| ("--com-box", p.link, &p.text)))
-        .chain(args.com_ellipsoid.iter().map(|p| ("--com-ellipsoid", p.link, &p.text)))
-        .chain(args.weight.iter().map(|p| ("--weight", p.link, &p.text)))
-        .chain(args.max_added_mass.iter().filter_map(|m| m.link.map(|k| ("--max-added-mass", k, &m.text))));
-    let mut rules: BTreeMap<usize, LinkRule> = BTreeMap::new();
-    for (flag, k, text) in named {
-        if k > posed {
-            bail!("{flag} {text}: link {k} does not exist: {}", posed_on("link"));
-        }
-        rules.entry(k - 1).or_insert_with(|| LinkRule::new(k - 1));
-    }
-    let every = args.max_added_mass.iter().rev().find(|m| m.link.is_none()).map(|m| m.kg);
-    if every.is_some() {
-        for k in 0..posed {
-            rules.entry(k).or_insert_with(|| LinkRule::new(k));
-        }
-    }
-    for (&k, rule) in rules.iter_mut() {
-        match last(&args.link, k) {
-            Some(Freedom::Fixed) => *rule = LinkRule::fixed(k),
-            Some(Freedom::CounterMasses) => rule.counter_masses_only = true,
-            Some(Freedom::Change { mass, com, inertia }) => {
-                (rule.mass, rule.com, rule.inertia) = (mass, com, inertia);
-            }
-            None => {}
-        }
-        rule.com_box = last(&args.com_box, k);
-        rule.com_ellipsoid = last(&args.com_ellipsoid, k)
-            .map(|v| ComEllipsoid { centre: [v[0], v[1], v[2]], semi_axes: [v[3], v[4], v[5]] });
-        rule.weight = last(&args.weight, k);
-        rule.max_added_mass = args.max_added_mass.iter().rev().find(|m| m.link == Some(k + 1)).map(|m| m.kg).or(every);
-    }
-    req.links = rules.into_values().collect();
-    req.samples = usize::try_from(args.samples).unwrap_or(usize::MAX);
-    req.seed = args.seed;
-    req.allow_free = args.free;
-    req.reach_factor = args.reach_factor;
-    Ok(req)
-}
-
-/// The value of the last option for 0-based link `k`.
-fn last<T: Copy>(options: &[PerLink<T>], k: usize) -> Option<T> {
-    options.iter().rev().find(|p| p.link == k + 1).map(|p| p.value)
+    options
+        .request(robot, args.target)
+        .map_err(|e| anyhow::anyhow!("--{} {}: {}", e.option.replace('_', "-"), e.value, e.reason))
 }
 
 /// Run `simplify`; `Ok(false)` when the target is infeasible (exit 1).
@@ -292,34 +219,6 @@ fn flagged(e: Error) -> anyhow::Error {
         _ => return e.into(),
     };
     anyhow::anyhow!(message)
-}
-
-/// The `denoc simplify` options of an alternative's request (target, partial target, mode),
-/// for people: `--target constant --lump 4-6 --free`.
-pub(super) fn options_text(request: &AlternativeRequest) -> String {
-    let list = |ks: &mut dyn Iterator<Item = String>| ks.collect::<Vec<_>>().join(",");
-    let mut o = format!("--target {}", request.target);
-    if let Some(j) = &request.joints {
-        o += &format!(" --joints {}", list(&mut j.iter().map(|k| (k + 1).to_string())));
-    }
-    if let Some(e) = &request.elements {
-        o += &format!(" --elements {}", list(&mut e.iter().map(|(r, c)| format!("{}:{}", r + 1, c + 1))));
-    }
-    if let Some(l) = &request.lump {
-        let dof = l.keep + l.at.len();
-        if l.keep + 1 == dof {
-            o += &format!(" --lump {dof}");
-        } else {
-            o += &format!(" --lump {}-{dof}", l.keep + 1);
-        }
-        if l.at.iter().any(|&x| x != 0.0) {
-            o += &format!(" --lump-at {}", list(&mut l.at.iter().map(|x| x.to_string())));
-        }
-    }
-    if request.allow_free {
-        o += " --free";
-    }
-    o
 }
 
 /// The `--json` object: the library's ([`SimplifyReport::to_json`], keys in docs/design.md)

@@ -69,6 +69,7 @@
 //! as equations), `verify` (step 4), `reasons` and `alternatives` (step 5), `outcome`.
 
 mod alternatives;
+pub mod options;
 mod outcome;
 mod reasons;
 mod request;

@@ -1,0 +1,502 @@
+//! The options of a simplify request as people write them — the text of `denoc simplify`'s
+//! flags and of the Python `denoc.simplify` keyword arguments (`--link 2:mass`, `link="2:mass"`):
+//! the parsers of each (plain functions from text, so that `fuzz/` can run them), the
+//! [`SimplifyOptions`] that turns them into a [`SimplifyRequest`] for one arm (joints and links
+//! 1-based here, 0-based from the request on), and [`options_text`], the flags that ask for an
+//! alternative.
+
+use super::request::{AlternativeRequest, LinkRule, Lump, SimplifyRequest, SimplifyTarget};
+use crate::design::ComEllipsoid;
+use crate::{Error, Robot};
+use std::collections::BTreeMap;
+
+/// A value for one link, 1-based, with the text it came from (for messages).
+#[derive(Clone, Debug)]
+pub struct PerLink<T> {
+    /// The link, 1-based.
+    pub link: usize,
+    /// The value for it.
+    pub value: T,
+    /// The text it was read from.
+    pub text: String,
+}
+
+/// The argument of `--link`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Freedom {
+    /// Nothing may change.
+    Fixed,
+    /// Only added material.
+    CounterMasses,
+    /// These quantities may change (the others are held).
+    Change {
+        /// The mass.
+        mass: bool,
+        /// The mass centre.
+        com: bool,
+        /// The inertia about the mass centre.
+        inertia: bool,
+    },
+}
+
+/// The argument of `--max-added-mass`: one link (1-based) or every link.
+#[derive(Clone, Debug)]
+pub struct MaxAddedMass {
+    /// The link, 1-based; `None` for every link.
+    pub link: Option<usize>,
+    /// The bound (kg).
+    pub kg: f64,
+    /// The text it was read from.
+    pub text: String,
+}
+
+/// The argument of `--joints`: ascending 1-based ranges, checked against the arm later.
+#[derive(Clone, Debug)]
+pub struct JointList {
+    /// Inclusive 1-based ranges.
+    pub ranges: Vec<(usize, usize)>,
+    /// The text it was read from.
+    pub text: String,
+}
+
+/// The argument of `--elements`: 1-based (row, column) pairs, checked against the arm later.
+#[derive(Clone, Debug)]
+pub struct ElementList {
+    /// 1-based (row, column) pairs.
+    pub pairs: Vec<(usize, usize)>,
+    /// The text it was read from.
+    pub text: String,
+}
+
+/// `ROW:COL,...` (1-based), e.g. `2:1,3:2`.
+pub fn element_list(text: &str) -> Result<ElementList, String> {
+    let mut pairs = Vec::new();
+    for piece in text.split(',') {
+        let Some((r, c)) = piece.split_once(':') else {
+            return Err(format!("'{piece}' is not an element: write ROW:COL, e.g. 3:2"));
+        };
+        pairs.push((number(r, "joint")?, number(c, "joint")?));
+    }
+    Ok(ElementList { pairs, text: text.to_string() })
+}
+
+/// The argument of `--lump`: 1-based `first..=last`, `first >= 2`.
+#[derive(Clone, Copy, Debug)]
+pub struct LumpRange {
+    /// The first locked joint, 1-based.
+    pub first: usize,
+    /// The last locked joint, 1-based.
+    pub last: usize,
+}
+
+impl std::fmt::Display for LumpRange {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.first == self.last {
+            write!(f, "{}", self.first)
+        } else {
+            write!(f, "{}-{}", self.first, self.last)
+        }
+    }
+}
+
+/// The argument of `--lump-at` (a newtype: clap reads `Option<Vec<_>>` as repeated values).
+#[derive(Clone, Debug)]
+pub struct LumpAt(pub Vec<f64>);
+
+/// The values of the locked joints, comma-separated (rad or m).
+pub fn lump_at_arg(text: &str) -> Result<LumpAt, String> {
+    crate::text::parse_numbers(text).map(LumpAt)
+}
+
+/// A target: `constant`, `decoupled`, `balanced` or a combination ([`SimplifyTarget::parse`]).
+pub fn target_arg(text: &str) -> Result<SimplifyTarget, String> {
+    SimplifyTarget::parse(text).map_err(|e| e.to_string())
+}
+
+/// A joint or link number: 1-based.
+pub fn number(piece: &str, what: &str) -> Result<usize, String> {
+    let piece = piece.trim();
+    match piece.parse::<usize>() {
+        Ok(0) => Err(format!("{what} 0 does not exist: {what}s are numbered from 1")),
+        Ok(k) => Ok(k),
+        Err(_) => Err(format!("'{piece}' is not a {what} number (1 is the first {what})")),
+    }
+}
+
+/// `a-b` or `a`, 1-based, ascending.
+pub fn range(piece: &str, what: &str) -> Result<(usize, usize), String> {
+    let piece = piece.trim();
+    if piece.is_empty() {
+        return Err(format!("an empty item: write {what} numbers such as 1-3 or 1,2,4"));
+    }
+    let (lo, hi) = match piece.split_once('-') {
+        Some((a, b)) => (number(a, what)?, number(b, what)?),
+        None => {
+            let k = number(piece, what)?;
+            (k, k)
+        }
+    };
+    if lo > hi {
+        return Err(format!("the range '{piece}' runs backwards: write {hi}-{lo}"));
+    }
+    Ok((lo, hi))
+}
+
+/// Joints as ranges, e.g. `1-3`, `1,2,4` or `2-3,5` (1-based).
+pub fn joint_list(text: &str) -> Result<JointList, String> {
+    let ranges = text.split(',').map(|p| range(p, "joint")).collect::<Result<Vec<_>, _>>()?;
+    Ok(JointList { ranges, text: text.to_string() })
+}
+
+/// The locked joints `k-n` or `k` (1-based, k ≥ 2).
+pub fn lump_range(text: &str) -> Result<LumpRange, String> {
+    let (first, last) = range(text, "joint")?;
+    if first < 2 {
+        return Err("joint 1 cannot be locked: the target needs at least one free joint, so start the range at 2 \
+                    or later (e.g. 4-6 on a 6-joint arm)"
+            .to_string());
+    }
+    Ok(LumpRange { first, last })
+}
+
+/// `K:REST` with K a 1-based link number.
+pub fn link_and<'t>(text: &'t str, example: &str) -> Result<(usize, &'t str), String> {
+    let Some((k, rest)) = text.split_once(':') else {
+        return Err(format!("write the link number, a colon and the value, e.g. {example}"));
+    };
+    Ok((number(k, "link")?, rest))
+}
+
+/// Exactly `count` comma-separated finite numbers.
+pub fn numbers(text: &str, count: usize, names: &str) -> Result<Vec<f64>, String> {
+    let v = crate::text::parse_numbers(text)?;
+    if v.len() != count {
+        return Err(format!("{} value(s) given, {count} needed: {names}", v.len()));
+    }
+    Ok(v)
+}
+
+/// What may change on a link: `K:fixed`, `K:counter-masses`, `K:any` or `K:` and a comma list
+/// of `mass`, `com`, `inertia`.
+pub fn link_arg(text: &str) -> Result<PerLink<Freedom>, String> {
+    let (link, what) = link_and(text, "2:com,inertia")?;
+    let value = match what.trim() {
+        "fixed" => Freedom::Fixed,
+        "counter-masses" => Freedom::CounterMasses,
+        "any" => Freedom::Change { mass: true, com: true, inertia: true },
+        list => {
+            let (mut mass, mut com, mut inertia) = (false, false, false);
+            for word in list.split(',').map(str::trim) {
+                match word {
+                    "mass" => mass = true,
+                    "com" => com = true,
+                    "inertia" => inertia = true,
+                    other => {
+                        return Err(format!(
+                            "'{other}' is not something a link can change: write fixed, counter-masses, any, or a \
+                             comma list of mass, com, inertia"
+                        ))
+                    }
+                }
+            }
+            if com && !inertia {
+                return Err(format!(
+                    "'{what}' moves the mass centre of link {link} but holds its inertia about the mass centre, \
+                     which is not a linear condition: add inertia ({link}:{what},inertia) or hold the mass centre"
+                ));
+            }
+            Freedom::Change { mass, com, inertia }
+        }
+    };
+    Ok(PerLink { link, value, text: text.to_string() })
+}
+
+/// A mass-centre box `K:XLO,XHI,YLO,YHI,ZLO,ZHI` (m, compiled link frame).
+pub fn com_box_arg(text: &str) -> Result<PerLink<[[f64; 2]; 3]>, String> {
+    let (link, rest) = link_and(text, "2:-0.1,0.1,-0.05,0.05,0,0.3")?;
+    let v = numbers(rest, 6, "XLO,XHI,YLO,YHI,ZLO,ZHI (m)")?;
+    let value = [[v[0], v[1]], [v[2], v[3]], [v[4], v[5]]];
+    Ok(PerLink { link, value, text: text.to_string() })
+}
+
+/// A mass-centre ellipsoid `K:CX,CY,CZ,AX,AY,AZ` (m, compiled link frame).
+pub fn com_ellipsoid_arg(text: &str) -> Result<PerLink<[f64; 6]>, String> {
+    let (link, rest) = link_and(text, "2:0.1,0,0,0.05,0.05,0.05")?;
+    let v = numbers(rest, 6, "CX,CY,CZ,AX,AY,AZ (m)")?;
+    Ok(PerLink { link, value: std::array::from_fn(|i| v[i]), text: text.to_string() })
+}
+
+/// A number (its range is the library's to check; the subcommand names the flag in the message).
+pub fn number_of(text: &str) -> Result<f64, String> {
+    let text = text.trim();
+    text.parse::<f64>().map_err(|_| format!("'{text}' is not a number"))
+}
+
+/// A largest added mass, `K:KG` for link K or `KG` for every link.
+pub fn max_added_mass_arg(text: &str) -> Result<MaxAddedMass, String> {
+    let (link, kg) = match text.split_once(':') {
+        Some(_) => {
+            let (k, rest) = link_and(text, "2:0.5")?;
+            (Some(k), rest)
+        }
+        None => (None, text),
+    };
+    Ok(MaxAddedMass { link, kg: number_of(kg)?, text: text.to_string() })
+}
+
+/// A cost weight `K:W` of link K.
+pub fn weight_arg(text: &str) -> Result<PerLink<f64>, String> {
+    let (link, w) = link_and(text, "2:10")?;
+    Ok(PerLink { link, value: number_of(w)?, text: text.to_string() })
+}
+
+/// An option that does not fit the arm, or options that do not go together: the option's
+/// name (the flag without its dashes, with underscores: `lump_at`), the value as written and
+/// why. It becomes [`Error::InvalidOption`] with `what` the option's name.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct OptionError {
+    /// The option: `joints`, `elements`, `lump`, `lump_at`, `link`, `com_box`,
+    /// `com_ellipsoid`, `max_added_mass`, `weight`, `free`.
+    pub option: &'static str,
+    /// Its value as written.
+    pub value: String,
+    /// Why it is refused.
+    pub reason: String,
+}
+
+impl From<OptionError> for Error {
+    fn from(e: OptionError) -> Error {
+        Error::InvalidOption { what: e.option.into(), value: e.value, reason: e.reason }
+    }
+}
+
+/// The options of a simplify request, parsed (joints and links 1-based, as written); the
+/// last value given for a link wins. [`SimplifyOptions::request`] checks them against an arm.
+#[derive(Clone, Debug)]
+pub struct SimplifyOptions {
+    /// Partial target: only these joints.
+    pub joints: Option<JointList>,
+    /// Partial target: only these GIM elements (not with `joints`).
+    pub elements: Option<ElementList>,
+    /// Lock these joints (to the last) and lump their links on the link before.
+    pub lump: Option<LumpRange>,
+    /// The values of the locked joints (default all 0; needs `lump`).
+    pub lump_at: Option<LumpAt>,
+    /// What may change per link.
+    pub link: Vec<PerLink<Freedom>>,
+    /// Mass-centre boxes per link.
+    pub com_box: Vec<PerLink<[[f64; 2]; 3]>>,
+    /// Mass-centre ellipsoids per link.
+    pub com_ellipsoid: Vec<PerLink<[f64; 6]>>,
+    /// Largest added masses, per link or for every link.
+    pub max_added_mass: Vec<MaxAddedMass>,
+    /// Cost weights per link.
+    pub weight: Vec<PerLink<f64>>,
+    /// Only add material, said explicitly (the default; not with `free`).
+    pub counter_masses_only: bool,
+    /// Accept the free mode when counter-masses alone fail.
+    pub free: bool,
+    /// The counter-masses' reach factor.
+    pub reach_factor: f64,
+    /// Random configurations of the verification.
+    pub samples: usize,
+    /// Seed of every random sample.
+    pub seed: u64,
+}
+
+impl Default for SimplifyOptions {
+    /// No option given: the defaults of [`SimplifyRequest::new`].
+    fn default() -> Self {
+        let r = SimplifyRequest::new(SimplifyTarget::CONSTANT);
+        SimplifyOptions {
+            joints: None,
+            elements: None,
+            lump: None,
+            lump_at: None,
+            link: Vec::new(),
+            com_box: Vec::new(),
+            com_ellipsoid: Vec::new(),
+            max_added_mass: Vec::new(),
+            weight: Vec::new(),
+            counter_masses_only: false,
+            free: false,
+            reach_factor: r.reach_factor,
+            samples: r.samples,
+            seed: r.seed,
+        }
+    }
+}
+
+fn refuse(option: &'static str, value: impl ToString, reason: String) -> OptionError {
+    OptionError { option, value: value.to_string(), reason }
+}
+
+impl SimplifyOptions {
+    /// The library request of these options for `target` on `robot` (0-based from here on).
+    /// The numbers (samples, reach factor) are checked by [`super::simplify`].
+    ///
+    /// # Errors
+    /// A lump that does not end at the last joint, `lump_at` of the wrong length or without
+    /// `lump`, a joint or link the arm the target is posed on does not have, `joints` with
+    /// `elements`, `free` with `counter_masses_only`.
+    ///
+    /// ```
+    /// use denoc::design::simplify::options::{lump_range, SimplifyOptions};
+    /// use denoc::design::SimplifyTarget;
+    /// let robot = denoc::model::bundled("saha2006-fig3").unwrap();
+    /// let o = SimplifyOptions { lump: Some(lump_range("3").unwrap()), ..SimplifyOptions::default() };
+    /// assert_eq!(o.request(&robot, SimplifyTarget::CONSTANT).unwrap().lump.unwrap().keep, 2);
+    /// let o = SimplifyOptions { lump: Some(lump_range("2").unwrap()), ..SimplifyOptions::default() };
+    /// assert_eq!(o.request(&robot, SimplifyTarget::CONSTANT).unwrap_err().option, "lump");
+    /// ```
+    pub fn request(&self, robot: &Robot, target: SimplifyTarget) -> Result<SimplifyRequest, OptionError> {
+        if self.free && self.counter_masses_only {
+            return Err(refuse("free", "true", "not with counter_masses_only (--counter-masses-only)".into()));
+        }
+        if let (Some(_), Some(e)) = (&self.joints, &self.elements) {
+            return Err(refuse("elements", &e.text, "not with joints (--joints): give one partial target".into()));
+        }
+        let n = robot.dof();
+        let mut req = SimplifyRequest::new(target);
+        let posed = self.lumped(robot, &mut req)?;
+        let posed_on = |what: &str| match self.lump {
+            Some(r) => format!("with the lump {r} the target is posed on {what}s 1-{posed}"),
+            None => format!("{} has {n} {what}{}", robot.name(), if n == 1 { "" } else { "s" }),
+        };
+        if let Some(list) = &self.joints {
+            if let Some(&(_, hi)) = list.ranges.iter().find(|&&(_, hi)| hi > posed) {
+                return Err(refuse("joints", &list.text, format!("joint {hi} does not exist: {}", posed_on("joint"))));
+            }
+            let mut joints: Vec<usize> = list.ranges.iter().flat_map(|&(lo, hi)| (lo - 1)..hi).collect();
+            joints.sort_unstable();
+            joints.dedup();
+            req.joints = Some(joints);
+        }
+        if let Some(list) = &self.elements {
+            if let Some(&(r, c)) = list.pairs.iter().find(|&&(r, c)| r.max(c) > posed) {
+                let reason = format!("element {r}:{c} does not exist: {}", posed_on("joint"));
+                return Err(refuse("elements", &list.text, reason));
+            }
+            req.elements = Some(list.pairs.iter().map(|&(r, c)| (r - 1, c - 1)).collect());
+        }
+        req.links = self.rules(posed, &posed_on("link"))?;
+        req.samples = self.samples;
+        req.seed = self.seed;
+        req.allow_free = self.free;
+        req.reach_factor = self.reach_factor;
+        Ok(req)
+    }
+
+    /// The lump of the request; the number of joints the target is posed on.
+    fn lumped(&self, robot: &Robot, req: &mut SimplifyRequest) -> Result<usize, OptionError> {
+        let n = robot.dof();
+        let Some(r) = self.lump else {
+            return match &self.lump_at {
+                Some(at) => Err(refuse("lump_at", join(&at.0), "needs lump (--lump): the joints it locks".into())),
+                None => Ok(n),
+            };
+        };
+        if r.last != n {
+            let hint =
+                if r.first <= n { format!(" (e.g. {})", LumpRange { first: r.first, last: n }) } else { String::new() };
+            let reason = format!("the locked joints must run to the last joint, {n}, of {}{hint}", robot.name());
+            return Err(refuse("lump", r, reason));
+        }
+        let locked = n + 1 - r.first;
+        let at = self.lump_at.as_ref().map_or_else(|| vec![0.0; locked], |a| a.0.clone());
+        if at.len() != locked {
+            let reason =
+                format!("{} value(s) given for the {locked} locked joint(s) {r}: give one value per joint", at.len());
+            return Err(refuse("lump_at", join(&at), reason));
+        }
+        req.lump = Some(Lump { keep: r.first - 1, at });
+        Ok(r.first - 1)
+    }
+
+    /// One rule per link any option names (every link with a bound for every link).
+    fn rules(&self, posed: usize, posed_on: &str) -> Result<Vec<LinkRule>, OptionError> {
+        let named = self
+            .link
+            .iter()
+            .map(|p| ("link", p.link, &p.text))
+            .chain(self.com_box.iter().map(|p| ("com_box", p.link, &p.text)))
+            .chain(self.com_ellipsoid.iter().map(|p| ("com_ellipsoid", p.link, &p.text)))
+            .chain(self.weight.iter().map(|p| ("weight", p.link, &p.text)))
+            .chain(self.max_added_mass.iter().filter_map(|m| m.link.map(|k| ("max_added_mass", k, &m.text))));
+        let mut rules: BTreeMap<usize, LinkRule> = BTreeMap::new();
+        for (option, k, text) in named {
+            if k > posed {
+                return Err(refuse(option, text, format!("link {k} does not exist: {posed_on}")));
+            }
+            rules.entry(k - 1).or_insert_with(|| LinkRule::new(k - 1));
+        }
+        let every = self.max_added_mass.iter().rev().find(|m| m.link.is_none()).map(|m| m.kg);
+        if every.is_some() {
+            for k in 0..posed {
+                rules.entry(k).or_insert_with(|| LinkRule::new(k));
+            }
+        }
+        for (&k, rule) in rules.iter_mut() {
+            match last(&self.link, k) {
+                Some(Freedom::Fixed) => *rule = LinkRule::fixed(k),
+                Some(Freedom::CounterMasses) => rule.counter_masses_only = true,
+                Some(Freedom::Change { mass, com, inertia }) => {
+                    (rule.mass, rule.com, rule.inertia) = (mass, com, inertia);
+                }
+                None => {}
+            }
+            rule.com_box = last(&self.com_box, k);
+            rule.com_ellipsoid = last(&self.com_ellipsoid, k)
+                .map(|v| ComEllipsoid { centre: [v[0], v[1], v[2]], semi_axes: [v[3], v[4], v[5]] });
+            rule.weight = last(&self.weight, k);
+            rule.max_added_mass =
+                self.max_added_mass.iter().rev().find(|m| m.link == Some(k + 1)).map(|m| m.kg).or(every);
+        }
+        Ok(rules.into_values().collect())
+    }
+}
+
+fn join(xs: &[f64]) -> String {
+    xs.iter().map(f64::to_string).collect::<Vec<_>>().join(",")
+}
+
+/// The value of the last option for 0-based link `k`.
+fn last<T: Copy>(options: &[PerLink<T>], k: usize) -> Option<T> {
+    options.iter().rev().find(|p| p.link == k + 1).map(|p| p.value)
+}
+
+/// The `denoc simplify` flags of an alternative's request (target, partial target, mode), for
+/// people and for the `options` key of the CLI's JSON: `--target constant --lump 4-6 --free`.
+///
+/// ```
+/// use denoc::design::{AlternativeRequest, Lump, SimplifyTarget};
+/// use denoc::design::simplify::options::options_text;
+/// let lump = Some(Lump { keep: 3, at: vec![0.0; 3] });
+/// let a = AlternativeRequest { target: SimplifyTarget::CONSTANT, joints: None, elements: None, lump, allow_free: true };
+/// assert_eq!(options_text(&a), "--target constant --lump 4-6 --free");
+/// ```
+pub fn options_text(request: &AlternativeRequest) -> String {
+    let list = |ks: &mut dyn Iterator<Item = String>| ks.collect::<Vec<_>>().join(",");
+    let mut o = format!("--target {}", request.target);
+    if let Some(j) = &request.joints {
+        o += &format!(" --joints {}", list(&mut j.iter().map(|k| (k + 1).to_string())));
+    }
+    if let Some(e) = &request.elements {
+        o += &format!(" --elements {}", list(&mut e.iter().map(|(r, c)| format!("{}:{}", r + 1, c + 1))));
+    }
+    if let Some(l) = &request.lump {
+        let dof = l.keep + l.at.len();
+        if l.keep + 1 == dof {
+            o += &format!(" --lump {dof}");
+        } else {
+            o += &format!(" --lump {}-{dof}", l.keep + 1);
+        }
+        if l.at.iter().any(|&x| x != 0.0) {
+            o += &format!(" --lump-at {}", list(&mut l.at.iter().map(|x| x.to_string())));
+        }
+    }
+    if request.allow_free {
+        o += " --free";
+    }
+    o
+}

@@ -5,8 +5,12 @@
 //! Python class or function per library capability.
 
 mod arrays;
+mod design;
+mod design_args;
+mod design_text;
 mod errors;
 mod kernels;
+mod report;
 mod robot;
 
 use pyo3::prelude::*;
@@ -19,6 +23,10 @@ fn _denoc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(robot::loads, m)?)?;
     m.add_function(wrap_pyfunction!(robot::_unpickle_robot, m)?)?;
     m.add_function(wrap_pyfunction!(bundled_models, m)?)?;
+    m.add_class::<design::Design>()?;
+    m.add_function(wrap_pyfunction!(design::simplify, m)?)?;
+    m.add_function(wrap_pyfunction!(design::_unpickle_design, m)?)?;
+    m.add_function(wrap_pyfunction!(report::report, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -14,6 +14,8 @@ Guide: docs/python.md of the repository.
 
 from ._denoc import Robot, __version__, _unpickle_robot, bundled_models, load, loads
 from ._problem import Problem
+from ._denoc import Design, _unpickle_design, report, simplify
+from ._design import Alternative, Reason
 from .errors import (
     BranchingTreeError,
     ConflictError,
@@ -39,6 +41,11 @@ __all__ = [
     "loads",
     "bundled_models",
     "Problem",
+    "simplify",
+    "Design",
+    "Reason",
+    "Alternative",
+    "report",
     "Error",
     "ModelError",
     "UnknownModelError",

@@ -1,0 +1,348 @@
+//! `denoc.simplify` and its result `denoc.Design`: the library's redesign
+//! ([`denoc::design::simplify`]) with the options of `denoc simplify` as keyword arguments
+//! (`design_args.rs`). An infeasible target is a result (`feasible == False`), not an
+//! exception.
+
+use crate::design_args::Kwargs;
+use crate::errors::{self, IntoPy};
+use crate::robot::{self, Robot};
+use denoc::design::simplify::options::options_text;
+use denoc::design::{simplify as run_simplify, Alternative, AlternativeRequest, SimplifyReport};
+use numpy::PyArray1;
+use numpy::PyArrayMethods;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList, PyTuple};
+
+/// The result of :func:`denoc.simplify`: a verified redesign of the arm, or why the target
+/// cannot be met and what can be had instead.
+///
+/// ``feasible`` says which. A feasible design has ``robot`` (the new arm), ``changes`` (per
+/// link, before and after) and ``verification``; an infeasible one has ``reason``,
+/// ``reasons`` and ``alternatives``. ``to_dict()`` is the JSON of ``denoc simplify --json``.
+/// A Design pickles by running :func:`denoc.simplify` again on the pickled arm with the same
+/// arguments (the run is seeded, so it gives the same design; it takes as long as the first).
+#[pyclass(module = "denoc", name = "Design", frozen)]
+pub struct Design {
+    report: SimplifyReport,
+    /// The redesigned arm, built once.
+    robot: Option<Py<Robot>>,
+    /// The arm given, and the keyword arguments as given (for pickling).
+    input: Py<Robot>,
+    kwargs: Py<PyDict>,
+    /// The `--json` object as text.
+    json: String,
+}
+
+/// The arm argument: a `denoc.Robot`, or a model name or path for :func:`denoc.load`.
+pub(crate) fn robot_arg<'py>(py: Python<'py>, what: &str, v: &Bound<'py, PyAny>) -> PyResult<Bound<'py, Robot>> {
+    if let Ok(r) = v.cast::<Robot>() {
+        return Ok(r.clone());
+    }
+    match v.extract::<String>() {
+        Ok(model) => Bound::new(py, robot::load(&model, None, None)?),
+        Err(_) => Err(errors::option(what, &v.to_string(), "must be a denoc.Robot or a model name or path")),
+    }
+}
+
+/// Redesign the mass distribution of ``robot`` so that its generalized inertia matrix is
+/// constant (``target="constant"``), constant and diagonal (``"decoupled"``), and/or its
+/// gravity torques are zero (``"balanced"``), or a combination (``"constant,balanced"``,
+/// ``["decoupled", "balanced"]``). Returns a :class:`denoc.Design`; an infeasible target is
+/// a Design with ``feasible == False`` and the reason, not an exception.
+///
+/// ``robot``: a :class:`denoc.Robot` or a model name or path. Every other argument is the
+/// ``denoc simplify`` flag of the same name, and takes the flag's text or a Python form
+/// (joints and links are numbered from 1, as on the command line):
+///
+/// * ``joints``: partial target on these joints: ``"1-3"``, ``"2-3,5"`` or ``[1, 2, 4]``.
+/// * ``elements``: partial target on these GIM elements: ``"2:1,3:2"`` or ``[(2, 1), (3, 2)]``
+///   (not with ``joints``).
+/// * ``lump``: lock joints k..n and lump their links on link k-1: ``"4-6"``, ``(4, 6)`` or
+///   ``6``; ``lump_at``: the locked joints' values (rad or m), ``"0,0.5,0"`` or a list.
+/// * ``link``: what may change per link: ``"2:fixed"``, ``"2:counter-masses"``, ``"2:any"``,
+///   ``"2:com,inertia"``, a list of these, or ``{2: "mass"}``.
+/// * ``com_box``: ``"K:XLO,XHI,YLO,YHI,ZLO,ZHI"`` or ``{K: [6 numbers]}`` (m, compiled link
+///   frame); ``com_ellipsoid``: ``"K:CX,CY,CZ,AX,AY,AZ"`` or ``{K: [6 numbers]}`` (m).
+/// * ``max_added_mass``: kg for every link (a number), ``"K:KG"``, ``{K: kg}`` or a list.
+/// * ``weight``: cost weight per link, ``"K:W"``, ``{K: w}`` or a list.
+/// * ``counter_masses_only`` (the default behaviour, said explicitly), ``free`` (accept moving
+///   mass centres and inertias when counter-masses alone fail), ``reach_factor`` (the
+///   counter-masses' reach, > 0), ``samples`` (random configurations of the verification,
+///   1 to 1000000), ``seed``.
+///
+/// A bad value raises :class:`denoc.OptionError` (a ``ValueError``) whose ``what`` names the
+/// argument. Writing the new arm (the CLI's ``--out``) is ``design.robot.save(path)``.
+#[pyfunction]
+#[pyo3(signature = (robot, *, target = None, joints = None, elements = None, lump = None, lump_at = None,
+    link = None, com_box = None, com_ellipsoid = None, max_added_mass = None, weight = None,
+    counter_masses_only = false, free = false, reach_factor = 1.5, samples = 1000, seed = 1))]
+#[allow(clippy::too_many_arguments)]
+pub fn simplify<'py>(
+    py: Python<'py>,
+    robot: &Bound<'py, PyAny>,
+    target: Option<Bound<'py, PyAny>>,
+    joints: Option<Bound<'py, PyAny>>,
+    elements: Option<Bound<'py, PyAny>>,
+    lump: Option<Bound<'py, PyAny>>,
+    lump_at: Option<Bound<'py, PyAny>>,
+    link: Option<Bound<'py, PyAny>>,
+    com_box: Option<Bound<'py, PyAny>>,
+    com_ellipsoid: Option<Bound<'py, PyAny>>,
+    max_added_mass: Option<Bound<'py, PyAny>>,
+    weight: Option<Bound<'py, PyAny>>,
+    counter_masses_only: bool,
+    free: bool,
+    reach_factor: f64,
+    samples: i64,
+    seed: i64,
+) -> PyResult<Design> {
+    let target = target.unwrap_or_else(|| "constant".into_pyobject(py).expect("a str").into_any());
+    let kwargs = Kwargs {
+        target,
+        joints,
+        elements,
+        lump,
+        lump_at,
+        link,
+        com_box,
+        com_ellipsoid,
+        max_added_mass,
+        weight,
+        counter_masses_only,
+        free,
+        reach_factor,
+        samples,
+        seed,
+    };
+    let arm = robot_arg(py, "robot", robot)?;
+    let (target, options) = kwargs.options()?;
+    let a = arm.get();
+    let request = options.request(&a.robot, target).map_err(|e| errors::to_py(e.into()))?;
+    let report = py.detach(|| run_simplify(&a.robot, &request)).py()?;
+    let new = report.robot().map(|r| Py::new(py, Robot::from_robot(r.clone()))).transpose()?;
+    let json = denoc::json::to_string(&to_json(&report)?).py()?;
+    Ok(Design { report, robot: new, input: arm.unbind(), kwargs: kwargs.to_dict(py)?.unbind(), json })
+}
+
+/// The `denoc simplify --json` object: the library's, with the flags of each alternative
+/// (`options`) and the file written (`output`: none here, `Robot.save` writes files).
+fn to_json(r: &SimplifyReport) -> PyResult<serde_json::Value> {
+    let mut j = r.to_json().py()?;
+    if let Some(alternatives) = j.get_mut("alternatives").and_then(serde_json::Value::as_array_mut) {
+        for (shown, a) in alternatives.iter_mut().zip(r.alternatives()) {
+            shown["options"] = a.request().map(options_text).into();
+        }
+    }
+    j["output"] = serde_json::Value::Null;
+    Ok(j)
+}
+
+/// Rebuild a pickled Design (see ``Design.__reduce__``): run :func:`denoc.simplify` again.
+#[pyfunction]
+pub fn _unpickle_design<'py>(
+    py: Python<'py>,
+    robot: &Bound<'py, PyAny>,
+    kwargs: &Bound<'py, PyDict>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let f = py.import("denoc._denoc")?.getattr("simplify")?;
+    f.call((robot,), Some(kwargs))
+}
+
+/// The keyword arguments of `denoc.simplify` that ask for an alternative's request.
+fn request_kwargs<'py>(py: Python<'py>, r: &AlternativeRequest) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("target", r.target.to_string())?;
+    if let Some(j) = &r.joints {
+        d.set_item("joints", j.iter().map(|k| k + 1).collect::<Vec<_>>())?;
+    }
+    if let Some(e) = &r.elements {
+        d.set_item("elements", e.iter().map(|(a, b)| (a + 1, b + 1)).collect::<Vec<_>>())?;
+    }
+    if let Some(l) = &r.lump {
+        d.set_item("lump", (l.keep + 1, l.keep + l.at.len()))?;
+        d.set_item("lump_at", l.at.clone())?;
+    }
+    if r.allow_free {
+        d.set_item("free", true)?;
+    }
+    Ok(d)
+}
+
+impl Design {
+    fn dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        py.import("json")?.getattr("loads")?.call1((self.json.as_str(),))
+    }
+
+    fn alternative<'py>(
+        &self,
+        py: Python<'py>,
+        a: &Alternative,
+        data: Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let cls = py.import("denoc._design")?.getattr("Alternative")?;
+        let kwargs = a.request().map(|r| request_kwargs(py, r)).transpose()?;
+        let options = a.request().map(options_text);
+        cls.call1((a.kind(), a.to_string(), options, kwargs, data))
+    }
+}
+
+#[pymethods]
+impl Design {
+    /// ``True`` when a design meeting the target was found and verified.
+    #[getter]
+    fn feasible(&self) -> bool {
+        self.report.is_feasible()
+    }
+
+    /// The target, e.g. ``"constant"`` or ``"decoupled+balanced"``.
+    #[getter]
+    fn target(&self) -> String {
+        self.report.target.to_string()
+    }
+
+    /// The name of the arm redesigned.
+    #[getter]
+    fn model(&self) -> &str {
+        &self.report.model
+    }
+
+    /// Why the target cannot be met, as a :class:`denoc.Reason` (``kind``: the first reason's
+    /// kind, e.g. ``"parallel_axes"``; ``text``: every reason, ``;``-separated); ``None``
+    /// when feasible.
+    #[getter]
+    fn reason<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
+        let Some(text) = self.report.reason() else { return Ok(None) };
+        let reasons = self.reasons(py)?;
+        let kind = match reasons.len() {
+            0 => "unknown".into_pyobject(py)?.into_any(),
+            _ => reasons.get_item(0)?.getattr("kind")?,
+        };
+        let data = self.dict(py)?.get_item("reasons")?;
+        let cls = py.import("denoc._design")?.getattr("Reason")?;
+        Ok(Some(cls.call1((kind, text, data))?))
+    }
+
+    /// Every reason the target cannot be met: a list of :class:`denoc.Reason` (``kind``,
+    /// ``text``, ``data``: its fields as in ``to_dict()["reasons"]``, joints and links 1-based).
+    #[getter]
+    fn reasons<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+        let data = self.dict(py)?.get_item("reasons")?;
+        let cls = py.import("denoc._design")?.getattr("Reason")?;
+        let items = self
+            .report
+            .reasons()
+            .iter()
+            .enumerate()
+            .map(|(i, r)| {
+                let d = data.get_item(i)?;
+                cls.call1((d.get_item("kind")?, r.to_string(), d))
+            })
+            .collect::<PyResult<Vec<_>>>()?;
+        PyList::new(py, items)
+    }
+
+    /// What can be had instead of an infeasible target: a list of :class:`denoc.Alternative`
+    /// (``kind``, ``text``, ``options``: the ``denoc simplify`` flags that ask for it,
+    /// ``kwargs``: the same as arguments of :func:`denoc.simplify` or ``None``, ``data``: its
+    /// ``to_dict()`` entry, ``robot``: ``None``, the library does not build the alternative's
+    /// arm — run ``denoc.simplify(arm, **alt.kwargs)`` for it). Empty when feasible.
+    #[getter]
+    fn alternatives<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+        let data = self.dict(py)?.get_item("alternatives")?;
+        let items = self
+            .report
+            .alternatives()
+            .iter()
+            .enumerate()
+            .map(|(i, a)| self.alternative(py, a, data.get_item(i)?))
+            .collect::<PyResult<Vec<_>>>()?;
+        PyList::new(py, items)
+    }
+
+    /// What changed per link (empty when infeasible): a list of dicts with ``link``
+    /// (1-based), ``name``, ``mass_before``/``mass_after`` (kg), ``com_before``/``com_after``
+    /// (m, compiled link frame), ``inertia_before``/``inertia_after`` (kg·m² about the mass
+    /// centre: ``xx``, ``xy``, ...) and ``counter_masses`` (the added material as point
+    /// masses and bars, or ``None``).
+    #[getter]
+    fn changes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.dict(py)?.get_item("changes")
+    }
+
+    /// The redesigned arm (every joint, named ``NAME-TARGET``) as a :class:`denoc.Robot`, or
+    /// ``None`` when infeasible. Save it with ``design.robot.save("new.urdf")``.
+    #[getter]
+    fn robot(&self, py: Python<'_>) -> Option<Py<Robot>> {
+        self.robot.as_ref().map(|r| r.clone_ref(py))
+    }
+
+    /// The verification of the design (``None`` when infeasible): a dict with ``samples``,
+    /// ``max_variation`` (relative GIM variation over random configurations),
+    /// ``exact_variation`` (its bound over the whole joint space), ``max_coriolis``,
+    /// ``max_off_diagonal``, ``max_gravity``, ``exact_gravity`` (relative), ``problems`` and
+    /// ``passed``.
+    #[getter]
+    fn verification<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.dict(py)?.get_item("verification")
+    }
+
+    /// The constant GIM of the design, shape ``(n, n)`` of the targeted joints (kg·m², kg),
+    /// or ``None``.
+    #[getter]
+    fn gim<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
+        let Some(d) = self.report.design() else { return Ok(None) };
+        let (r, c) = (d.gim.nrows(), d.gim.ncols());
+        let rows: Vec<f64> = (0..r).flat_map(|i| (0..c).map(move |j| d.gim[(i, j)])).collect();
+        Ok(Some(PyArray1::from_vec(py, rows).reshape([r, c])?.into_any()))
+    }
+
+    /// Net mass added (kg), ``None`` when infeasible.
+    #[getter]
+    fn added_mass(&self) -> Option<f64> {
+        self.report.design().map(|d| d.added_mass)
+    }
+
+    /// The freedoms that produced the design: ``"gain_only"`` (counter-masses) or ``"free"``;
+    /// ``None`` when infeasible.
+    #[getter]
+    fn mode<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.dict(py)?.get_item("mode")
+    }
+
+    /// The solver's account of each run, for people (a list of lines).
+    #[getter]
+    fn solver_log(&self) -> Vec<String> {
+        self.report.solver_log.clone()
+    }
+
+    /// The content of ``denoc simplify --json`` as Python dicts and lists (keys in
+    /// docs/design.md; joints and links 1-based; ``output`` is ``None``).
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.dict(py)
+    }
+
+    /// The same as JSON text.
+    fn to_json(&self) -> &str {
+        &self.json
+    }
+
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        let f = py.import("denoc._denoc")?.getattr("_unpickle_design")?;
+        let args = (self.input.clone_ref(py), self.kwargs.clone_ref(py));
+        PyTuple::new(py, [f.into_any(), args.into_pyobject(py)?.into_any()])
+    }
+
+    fn __repr__(&self) -> String {
+        let state = if self.report.is_feasible() { "feasible" } else { "infeasible" };
+        format!("<denoc.Design {} of '{}': {state}>", self.report.target, self.report.model)
+    }
+
+    /// A compact text of the result (the CLI's full tables are in ``denoc simplify``).
+    fn __str__(&self) -> String {
+        crate::design_text::text(&self.report)
+    }
+
+    fn _repr_html_<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        slf.py().import("denoc._html")?.getattr("design_html")?.call1((slf,))
+    }
+}

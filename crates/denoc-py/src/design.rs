@@ -118,10 +118,49 @@ pub fn simplify<'py>(
     let (target, options) = kwargs.options()?;
     let a = arm.get();
     let request = options.request(&a.robot, target).map_err(|e| errors::to_py(e.into()))?;
-    let report = py.detach(|| run_simplify(&a.robot, &request)).py()?;
+    let report = py.detach(|| run_simplify(&a.robot, &request)).map_err(in_kwargs)?;
     let new = report.robot().map(|r| Py::new(py, Robot::from_robot(r.clone()))).transpose()?;
     let json = denoc::json::to_string(&to_json(&report)?).py()?;
     Ok(Design { report, robot: new, input: arm.unbind(), kwargs: kwargs.to_dict(py)?.unbind(), json })
+}
+
+/// The keyword argument a library setting or link field stands for (`reach factor` →
+/// `reach_factor`, `..., field weight` → `weight`), as the CLI names the flag.
+fn kwarg_of(what: &str) -> Option<&'static str> {
+    Some(match what {
+        "reach factor" => "reach_factor",
+        "verification samples" => "samples",
+        "targeted joints" | "joint" => "joints",
+        "targeted elements" | "element row or column" => "elements",
+        "simplify target" => "target",
+        "partial target" => "joints",
+        "link" => "link",
+        _ => match what.rsplit_once(", field ")?.1 {
+            "weight" => "weight",
+            "com_box" => "com_box",
+            "com_ellipsoid" => "com_ellipsoid",
+            "max_added_mass" => "max_added_mass",
+            "added_reach" => "reach_factor",
+            _ => return None,
+        },
+    })
+}
+
+/// A library error as its exception, with the library's message and ``what`` set to the
+/// keyword argument it concerns.
+fn in_kwargs(e: denoc::Error) -> PyErr {
+    let what = match &e {
+        denoc::Error::InvalidOption { what, .. }
+        | denoc::Error::TooLarge { what, .. }
+        | denoc::Error::Conflict { what, .. } => kwarg_of(what),
+        denoc::Error::OutOfRange { what, .. } => kwarg_of(what),
+        _ => None,
+    };
+    let err = errors::to_py(e);
+    if let Some(k) = what {
+        Python::attach(|py| err.value(py).setattr("what", k)).ok();
+    }
+    err
 }
 
 /// The `denoc simplify --json` object: the library's, with the flags of each alternative

@@ -29,8 +29,15 @@ pub struct Kwargs<'py> {
 }
 
 impl<'py> Kwargs<'py> {
-    /// Every argument by its name (what `_unpickle_design` passes back to `simplify`).
+    /// Every argument by its name, copied (what `_unpickle_design` passes back to
+    /// `simplify`; a list changed by the caller afterwards does not change it).
     pub fn to_dict(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = self.given(py)?;
+        let copy = py.import("copy")?.getattr("deepcopy")?.call1((d,))?;
+        Ok(copy.cast_into::<PyDict>()?)
+    }
+
+    fn given(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
         d.set_item("target", &self.target)?;
         let optional = [

@@ -189,6 +189,23 @@ def test_a_design_pickles_by_running_again(constant):
     infeasible = denoc.simplify("planar-2r", target="decoupled", samples=10)
     again = pickle.loads(pickle.dumps(infeasible))
     assert again.to_dict() == infeasible.to_dict() and again.alternatives[0] == infeasible.alternatives[0]
+    # the arguments are kept as they were given, not as the caller changes them later (the
+    # arm pickles through its TOML, whose writer rounds float noise below 1e-12 relative)
+    rules = ["1:fixed"]
+    d = denoc.simplify("planar-2r", link=rules, samples=10)
+    rules.append("2:fixed")
+    assert close(pickle.loads(pickle.dumps(d)).to_dict(), d.to_dict())
+
+
+def close(a, b, rtol=1e-9):
+    """The same JSON structure, numbers equal to `rtol` (relative to max(1, |a|, |b|))."""
+    if isinstance(a, dict):
+        return isinstance(b, dict) and a.keys() == b.keys() and all(close(a[k], b[k], rtol) for k in a)
+    if isinstance(a, list):
+        return isinstance(b, list) and len(a) == len(b) and all(close(x, y, rtol) for x, y in zip(a, b))
+    if isinstance(a, float) and isinstance(b, (int, float)) and not isinstance(b, bool):
+        return abs(a - b) <= rtol * max(1.0, abs(a), abs(b))
+    return a == b
 
 
 def test_html_and_text(constant):

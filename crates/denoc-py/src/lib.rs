@@ -6,8 +6,12 @@
 
 mod analysis;
 mod arrays;
+mod design;
+mod design_args;
+mod design_text;
 mod errors;
 mod kernels;
+mod report;
 mod robot;
 mod simulate;
 mod simulation;
@@ -30,6 +34,10 @@ fn _denoc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<analysis::Element>()?;
     m.add_function(wrap_pyfunction!(analysis::analyze, m)?)?;
     m.add_function(wrap_pyfunction!(analysis::_unpickle_analysis, m)?)?;
+    m.add_class::<design::Design>()?;
+    m.add_function(wrap_pyfunction!(design::simplify, m)?)?;
+    m.add_function(wrap_pyfunction!(design::_unpickle_design, m)?)?;
+    m.add_function(wrap_pyfunction!(report::report, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -19,6 +19,8 @@ from ._denoc import Analysis, Element, analyze
 from ._problem import Problem
 
 import collections.abc as _collections_abc
+from ._denoc import Design, _unpickle_design, report, simplify
+from ._design import Alternative, Reason
 from .errors import (
     BranchingTreeError,
     ConflictError,
@@ -51,6 +53,11 @@ __all__ = [
     "Element",
     "Conditions",
     "Condition",
+    "simplify",
+    "Design",
+    "Reason",
+    "Alternative",
+    "report",
     "Error",
     "ModelError",
     "UnknownModelError",

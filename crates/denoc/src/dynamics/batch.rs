@@ -178,7 +178,7 @@ pub fn batch_with(robot: &Robot, ws: &mut Workspace, kernel: Kernel, inputs: &[&
 const CHUNK_STATES: usize = 64;
 
 /// Run `kernel` on every state of a batch on all cores (rayon's pool): one [`Workspace`] per
-/// chunk of [`CHUNK_STATES`] states, no allocation per state.
+/// chunk of 64 states, no allocation per state.
 ///
 /// # Errors
 /// As [`batch_with`]; with several failing states, the error is the first of them.

@@ -13,8 +13,10 @@ use std::sync::Mutex;
 /// A serial robot arm: joints, links and gravity, validated; its dynamics as methods.
 ///
 /// Make one with :func:`denoc.load` (a bundled name, a ``.urdf`` or ``.toml`` path) or
-/// :func:`denoc.loads` (the text of a model). A Robot is immutable; it pickles through its
-/// TOML form.
+/// :func:`denoc.loads` (the text of a model). A Robot is immutable. It pickles through the
+/// text it was read from (unpickled, it is the same arm bit for bit), or, for an arm denoc
+/// built (a redesign), through its TOML form (equal to about 1e-12 relative: the TOML writer
+/// rounds float noise).
 #[pyclass(module = "denoc", name = "Robot", frozen)]
 pub struct Robot {
     /// The compiled arm the kernels run on.
@@ -24,6 +26,8 @@ pub struct Robot {
     /// The text of a TOML model, with its source: the exact analysis reads the model's
     /// symbols and DH frames from it, as `denoc analyze --symbolic` does; `None` for a URDF.
     pub symbolic: Option<(String, String)>,
+    /// The text of a URDF model and its tip link, `None` for any other arm.
+    pub urdf: Option<(String, Option<String>)>,
     /// The values given to symbols when it was loaded.
     pub set: Vec<(String, f64)>,
     /// The buffers of the one-state kernels, allocated once.
@@ -51,7 +55,7 @@ impl Robot {
         set: Vec<(String, f64)>,
     ) -> Robot {
         let ws = Mutex::new(Workspace::new(&robot));
-        Robot { robot, spec, symbolic, set, ws }
+        Robot { robot, spec, symbolic, urdf: None, set, ws }
     }
 
     /// The symbolic model of this arm for the exact analysis: the TOML model's own symbols,
@@ -111,7 +115,14 @@ pub fn load(model: &str, tip: Option<String>, set: Option<&Bound<'_, PyDict>>) -
         }
         None => None,
     };
-    Robot::from_spec(spec, symbolic, set)
+    let urdf = match samples::urdf_text(model) {
+        Some(text) => Some(text.to_string()),
+        None if symbolic.is_none() && [".urdf", ".xml"].iter().any(|e| model.to_ascii_lowercase().ends_with(e)) => {
+            std::fs::read_to_string(model).ok()
+        }
+        None => None,
+    };
+    Ok(Robot { urdf: urdf.map(|text| (text, options.tip)), ..Robot::from_spec(spec, symbolic, set)? })
 }
 
 /// Load a model from its text: URDF (XML) or denoc TOML. ``format`` is ``"urdf"`` or
@@ -141,7 +152,7 @@ pub fn loads(
             }));
         }
         let spec = urdf::parse_str(text, source, tip.as_deref()).py()?;
-        return Robot::from_spec(spec, None, set);
+        return Ok(Robot { urdf: Some((text.to_string(), tip)), ..Robot::from_spec(spec, None, set)? });
     }
     if let Some(tip) = tip {
         return Err(errors::to_py(denoc::Error::Conflict {
@@ -153,16 +164,26 @@ pub fn loads(
     Robot::from_spec(spec, symbolic_text(text, source), set)
 }
 
-/// Rebuild a pickled Robot (see ``Robot.__reduce__``).
+/// Rebuild a pickled Robot (see ``Robot.__reduce__``): from the text it was read from, else
+/// from its TOML form.
 #[pyfunction]
-#[pyo3(signature = (toml, source, symbolic, set))]
+#[pyo3(signature = (toml, source, symbolic, set, urdf = None))]
 pub fn _unpickle_robot(
-    toml: &str,
+    toml: Option<String>,
     source: &str,
     symbolic: Option<(String, String)>,
     set: Vec<(String, f64)>,
+    urdf: Option<(String, Option<String>)>,
 ) -> PyResult<Robot> {
-    let mut spec = toml_format::parse_str(toml, source).py()?;
+    if let Some((text, tip)) = urdf {
+        let spec = urdf::parse_str(&text, source, tip.as_deref()).py()?;
+        return Ok(Robot { urdf: Some((text, tip)), ..Robot::from_spec(spec, None, set)? });
+    }
+    let mut spec = match (&symbolic, toml) {
+        (Some((text, from)), _) => toml_format::parse_str_with_values(text, from, &set).py()?,
+        (None, Some(toml)) => toml_format::parse_str(&toml, source).py()?,
+        (None, None) => return Err(errors::option("toml", "None", "a pickled Robot needs its model text")),
+    };
     spec.source = source.to_string();
     Robot::from_spec(spec, symbolic, set)
 }
@@ -390,7 +411,9 @@ impl Robot {
 
     fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
         let f = py.import("denoc._denoc")?.getattr("_unpickle_robot")?;
-        let args = (self.to_toml(), self.robot.source(), self.symbolic.clone(), self.set.clone());
+        // the text it was read from when there is one (exact), else the TOML form
+        let toml = (self.symbolic.is_none() && self.urdf.is_none()).then(|| self.to_toml());
+        let args = (toml, self.robot.source(), self.symbolic.clone(), self.set.clone(), self.urdf.clone());
         PyTuple::new(py, [f.into_any(), args.into_pyobject(py)?.into_any()])
     }
 

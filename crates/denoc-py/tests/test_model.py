@@ -150,13 +150,19 @@ def test_check_lists_problems_as_objects():
     assert any(p.severity == "warning" and p.name == "l1" and p.field == "inertia" for p in problems), problems
 
 
-@pytest.mark.parametrize("name", ["ur5", "saha2006-fig3-symbolic", "stanford"])
-def test_a_robot_pickles_through_its_toml_form(name, rng):
-    arm = denoc.load(name)
+@pytest.mark.parametrize("name", ["ur5", "saha2006-fig3-symbolic", "stanford", "planar-2r", "panda-file", "fork"])
+def test_a_loaded_robot_pickles_bit_for_bit(name, rng):
+    if name == "panda-file":
+        arm = denoc.load(str(MODELS / "panda_arm.urdf"))
+    elif name == "fork":
+        arm = denoc.loads(BRANCHING, tip="left", source="fork.urdf")
+    else:
+        arm = denoc.load(name, set={"a2": 0.61} if "symbolic" in name else None)
     back = pickle.loads(pickle.dumps(arm))
-    q = rng.uniform(-1, 1, arm.dof)
+    q = rng.uniform(-1, 1, (50, arm.dof))
     assert back.source == arm.source and back.joint_names == arm.joint_names
-    assert rel_dev(back.gim(q), arm.gim(q)) < 1e-15
+    assert np.array_equal(back.gim(q), arm.gim(q))
+    assert np.array_equal(back.inverse_dynamics(q, q, q), arm.inverse_dynamics(q, q, q))
     assert back.symbols == arm.symbols
 
 

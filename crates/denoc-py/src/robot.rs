@@ -427,6 +427,11 @@ impl Robot {
         )
     }
 
+    /// The arm as an HTML table for Jupyter: one row per joint and its link.
+    fn _repr_html_(slf: &Bound<'_, Self>) -> PyResult<String> {
+        slf.py().import("denoc._html")?.getattr("robot_html")?.call1((slf,))?.extract()
+    }
+
     fn __len__(&self) -> usize {
         self.robot.dof()
     }

@@ -189,3 +189,10 @@ def test_robots_cross_process_boundaries_and_batches_run_in_forked_children(star
     with concurrent.futures.ProcessPoolExecutor(max_workers=2, mp_context=context) as pool:
         remote = list(pool.map(_largest_gravity_torque, [arm, arm], [1, 2], timeout=120))
     assert remote == here
+
+
+def test_a_robot_renders_as_an_escaped_table_in_jupyter():
+    arm = denoc.loads(one_link().replace('name="one"', 'name="a&lt;b&gt;"').replace('name="j1"', 'name="j&lt;1&gt;"'))
+    html = arm._repr_html_()
+    assert html.startswith("<table") and html.count("<tr>") == 2  # header and one joint
+    assert "j&lt;1&gt;" in html and "<b>" not in html and "j<1>" not in html

@@ -39,6 +39,18 @@ def simulation_html(title: str, header: Sequence[str], rows: Sequence[Sequence[s
     return f"<div><p><b>{html.escape(title)}</b></p>{table(header, rows)}{lines}</div>"
 
 
+def robot_html(robot: Any) -> str:
+    """A :class:`denoc.Robot`: one row per joint with its limits and the mass of its link."""
+    limits, masses = robot.limits, robot.masses
+    rows = [
+        (k + 1, name, kind, float(limits["lower"][k]), float(limits["upper"][k]), link, float(masses[k]))
+        for k, (name, kind, link) in enumerate(zip(robot.joint_names, robot.joint_types, robot.link_names))
+    ]
+    headers = ["#", "joint", "type", "lower", "upper", "link", "mass (kg)"]
+    caption = f"{robot.name}: {robot.dof} joints, {robot.total_mass:.6g} kg, from {robot.source}"
+    return table(headers, rows, caption)
+
+
 ANALYSIS_COLUMNS = ("element", "kind", "joints", "amplitude", "expression", "conditions")
 
 

@@ -31,4 +31,5 @@ echo "wheel: $wheel ($(du -k "$wheel" | cut -f1) KiB)"
 
 echo "== Python: pytest crates/denoc-py/tests"
 # from the tests' folder, so that `import denoc` is the installed wheel, not the sources
-(cd crates/denoc-py/tests && "../../../$venv/bin/python" -m pytest -q -p no:cacheprovider .)
+# -rP: the measured figures the tests print (deviations from Pinocchio, the notebook's run time)
+(cd crates/denoc-py/tests && "../../../$venv/bin/python" -m pytest -q -rP -p no:cacheprovider .)

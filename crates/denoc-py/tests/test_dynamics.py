@@ -29,6 +29,8 @@ def test_every_kernel_agrees_with_pinocchio_through_the_python_api(name, data):
         for key, value in got.items():
             want = np.array(s["ddq" if key == "ddq_ldl" else key])
             worst[key] = max(worst.get(key, 0.0), rel_dev(value, want.reshape(value.shape)))
+    print(f"{name}: largest relative deviation from Pinocchio through Python "
+          + ", ".join(f"{k} {v:.1e}" for k, v in worst.items()))
     assert max(worst.values()) < RTOL, worst
 
 

@@ -499,6 +499,8 @@ impl Analysis {
         py.import("denoc._html")?.getattr("analysis_table")?.call1((title, rows))?.extract()
     }
 
+    /// Pickle support: keep the inputs (the Robot or model name and the options) and run the
+    /// analysis again when unpickled.
     fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
         let f = py.import("denoc._denoc")?.getattr("_unpickle_analysis")?;
         let i = &self.inputs;

@@ -365,6 +365,8 @@ impl Design {
         &self.json
     }
 
+    /// Pickle support: keep the arm given and the keyword arguments, and run the (seeded)
+    /// redesign again when unpickled.
     fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
         let f = py.import("denoc._denoc")?.getattr("_unpickle_design")?;
         let args = (self.input.clone_ref(py), self.kwargs.clone_ref(py));
@@ -381,6 +383,8 @@ impl Design {
         crate::design_text::text(&self.report)
     }
 
+    /// HTML tables for Jupyter: the outcome, the changes per link (kg, m) and the
+    /// alternatives.
     fn _repr_html_<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
         slf.py().import("denoc._html")?.getattr("design_html")?.call1((slf,))
     }

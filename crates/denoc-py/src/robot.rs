@@ -409,6 +409,8 @@ impl Robot {
         write_file(&path, text.as_bytes())
     }
 
+    /// Pickle support: rebuild from the model text the arm was read from (URDF or TOML, with
+    /// its symbol values), or from its TOML form for an arm denoc built.
     fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
         let f = py.import("denoc._denoc")?.getattr("_unpickle_robot")?;
         // the text it was read from when there is one (exact), else the TOML form

@@ -32,8 +32,9 @@ class Conditions:
 class Condition:
     """One entry of ``Analysis.conditions``: its ``target`` (``"i32 constant"``,
     ``"i21 zero"``, ``"constant GIM"``, ...), its ``text``, its ``latex`` (None on the numeric
-    route) and, on the symbolic route, the full :class:`Conditions` (None on the numeric
-    route, whose conditions are linear equations in the standard parameters, one per entry).
+    route) and ``conditions``: on the symbolic route the full :class:`Conditions` behind the
+    text, None on the numeric route (whose conditions are linear equations in the standard
+    inertial parameters, one equation per entry).
     """
 
     target: str

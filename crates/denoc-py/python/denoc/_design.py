@@ -39,7 +39,7 @@ class Alternative:
     kind: str
     text: str
     options: Optional[str] = None
-    kwargs: Optional[dict] = None
+    kwargs: Optional[dict[str, Any]] = None
     data: Any = None
     robot: Any = None
 

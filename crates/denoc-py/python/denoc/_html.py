@@ -7,7 +7,7 @@ shown with 6 significant digits.
 from __future__ import annotations
 
 import html
-from typing import Any, Iterable, Sequence
+from typing import Any, Iterable, Mapping, Optional, Sequence
 
 
 def cell(value: Any) -> str:
@@ -42,7 +42,7 @@ def simulation_html(title: str, header: Sequence[str], rows: Sequence[Sequence[s
 ANALYSIS_COLUMNS = ("element", "kind", "joints", "amplitude", "expression", "conditions")
 
 
-def analysis_table(title, rows) -> str:
+def analysis_table(title: Optional[str], rows: Iterable[Mapping[str, Any]]) -> str:
     """An analysis as a table: one row per element (dicts with the keys of ANALYSIS_COLUMNS)."""
     body = []
     for r in rows:
@@ -71,6 +71,6 @@ def design_html(design: Any) -> str:
         headers = ["link", "name", "mass before (kg)", "mass after (kg)", "com before (m)", "com after (m)"]
         parts.append(table(headers, rows, "changes per link"))
     if d["alternatives"]:
-        rows = [(a["kind"], a.get("summary", ""), a.get("options")) for a in d["alternatives"]]
-        parts.append(table(["kind", "what", "options"], rows, "achievable instead"))
+        alternatives = [(a["kind"], a.get("summary", ""), a.get("options")) for a in d["alternatives"]]
+        parts.append(table(["kind", "what", "options"], alternatives, "achievable instead"))
     return "".join(parts)

@@ -3,10 +3,12 @@ native module exports (``Element._structure()``); sympy is imported only when as
 
 from __future__ import annotations
 
+from typing import Any, Sequence
 
-def _sympy():
+
+def _sympy() -> Any:
     try:
-        import sympy
+        import sympy  # type: ignore[import-untyped, import-not-found, unused-ignore]
     except ImportError as e:  # pragma: no cover - depends on the environment
         raise ImportError(
             "Element.to_sympy() needs SymPy: pip install sympy (or pip install denoc[sympy])"
@@ -14,13 +16,13 @@ def _sympy():
     return sympy
 
 
-def _coefficient(sp, c):
+def _coefficient(sp: Any, c: Any) -> Any:
     if isinstance(c, (tuple, list)):
         return sp.Rational(int(c[0]), int(c[1]))
     return sp.Float(c, 17)
 
 
-def _poly(sp, terms):
+def _poly(sp: Any, terms: Sequence[Any]) -> Any:
     """Σ coef · Π factor^exp, factors cos(qk), sin(qk), qk and named parameters."""
     out = []
     for coef, factors in terms:
@@ -39,7 +41,7 @@ def _poly(sp, terms):
     return sp.Add(*out)
 
 
-def _fourier(sp, kinds, terms):
+def _fourier(sp: Any, kinds: Sequence[str], terms: Sequence[Any]) -> Any:
     """Σ coef · Π_prismatic qk^index_k · cos|sin(Σ_revolute index_k qk)."""
     q = [sp.Symbol(f"q{k + 1}") for k in range(len(kinds))]
     out = []
@@ -59,7 +61,7 @@ def _fourier(sp, kinds, terms):
     return sp.Add(*out)
 
 
-def to_sympy(structure):
+def to_sympy(structure: Sequence[Any]) -> Any:
     """The SymPy expression of an ``Element._structure()``."""
     sp = _sympy()
     form = structure[0]

@@ -33,12 +33,13 @@ class Error(Exception):
         for name, value in fields.items():
             setattr(self, name, value)
 
-    def __reduce__(self):  # exceptions cross process boundaries (multiprocessing)
+    def __reduce__(self) -> tuple[Any, ...]:  # exceptions cross process boundaries (multiprocessing)
         fields = {k: v for k, v in self.__dict__.items() if k != "message"}
         return (_rebuild, (type(self), self.message, fields))
 
 
-def _rebuild(cls, message, fields):
+def _rebuild(cls: type[Error], message: str, fields: dict[str, Any]) -> Error:
+    """Rebuild a pickled exception (see ``Error.__reduce__``)."""
     return cls(message, **fields)
 
 

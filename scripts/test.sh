@@ -20,7 +20,7 @@ if [ ! -x "$venv/bin/python" ]; then
 fi
 echo "== Python: test dependencies"
 "$venv/bin/python" -m pip install -q --disable-pip-version-check \
-  "maturin>=1.9,<2" numpy pytest sympy nbclient nbformat ipykernel matplotlib
+  "maturin>=1.9,<2" numpy pytest sympy nbclient nbformat ipykernel matplotlib mypy
 
 echo "== Python: the wheel (maturin build --release)"
 rm -f target/wheels/denoc-*.whl

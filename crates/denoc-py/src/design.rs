@@ -39,7 +39,7 @@ pub(crate) fn robot_arg<'py>(py: Python<'py>, what: &str, v: &Bound<'py, PyAny>)
         return Ok(r.clone());
     }
     match v.extract::<String>() {
-        Ok(model) => Bound::new(py, robot::load(&model, None, None)?),
+        Ok(model) => Bound::new(py, robot::load_model(&model, None, Vec::new())?),
         Err(_) => Err(errors::option(what, &v.to_string(), "must be a denoc.Robot or a model name or path")),
     }
 }

@@ -96,7 +96,7 @@ pub(crate) fn set_values(set: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<(Strin
 }
 
 /// Load a model: a bundled name (``"ur5"``, ``"saha2006-fig3"``, ...), or the path of a
-/// ``.urdf`` or ``.toml`` file.
+/// ``.urdf`` or ``.toml`` file (a ``str`` or a ``pathlib.Path``).
 ///
 /// ``tip``: for a URDF whose tree branches, the tip link of the chain (joints off the chain are
 /// held at 0 and their links lumped). ``set``: values for the named symbols of a TOML model,
@@ -104,8 +104,16 @@ pub(crate) fn set_values(set: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<(Strin
 /// ``field``) for a model that cannot be read or is not a valid arm.
 #[pyfunction]
 #[pyo3(signature = (model, *, tip = None, set = None))]
-pub fn load(model: &str, tip: Option<String>, set: Option<&Bound<'_, PyDict>>) -> PyResult<Robot> {
-    let set = set_values(set)?;
+pub fn load(model: std::path::PathBuf, tip: Option<String>, set: Option<&Bound<'_, PyDict>>) -> PyResult<Robot> {
+    let shown = model.display().to_string();
+    let model = model
+        .to_str()
+        .ok_or_else(|| errors::option("model", &shown, "the path is not valid UTF-8: rename the file"))?;
+    load_model(model, tip, set_values(set)?)
+}
+
+/// [`load`] for Rust callers: a model name or path, its tip link, values for its symbols.
+pub(crate) fn load_model(model: &str, tip: Option<String>, set: Vec<(String, f64)>) -> PyResult<Robot> {
     let options = LoadOptions { tip };
     let spec = model::load_spec_with_values(model, &options, &set).py()?;
     let symbolic = match samples::toml_text(model) {

@@ -116,7 +116,7 @@ fn arm(obj: &Bound<'_, PyAny>) -> PyResult<denoc::Robot> {
         return Ok(r.get().robot.clone());
     }
     match obj.extract::<String>() {
-        Ok(name) => Ok(crate::robot::load(&name, None, None)?.robot),
+        Ok(name) => Ok(crate::robot::load_model(&name, None, Vec::new())?.robot),
         Err(_) => Err(errors::input(
             "robot",
             "a denoc.Robot or a model name".into(),

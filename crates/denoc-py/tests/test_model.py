@@ -38,7 +38,8 @@ def test_every_bundled_model_loads_by_name():
 def test_a_path_and_its_text_give_the_same_arm(rng):
     q = rng.uniform(-1, 1, 6)
     by_name = denoc.load("ur5")
-    by_path = denoc.load(str(MODELS / "ur5_robot.urdf"))
+    by_path = denoc.load(MODELS / "ur5_robot.urdf")  # a pathlib.Path
+    assert by_path.source == str(MODELS / "ur5_robot.urdf")
     by_text = denoc.loads((MODELS / "ur5_robot.urdf").read_text())
     assert np.array_equal(by_name.gim(q), by_path.gim(q))
     assert np.array_equal(by_name.gim(q), by_text.gim(q))

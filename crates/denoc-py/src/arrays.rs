@@ -4,9 +4,16 @@
 //!
 //! A C-contiguous float64 array is read in place; anything else array-like (a list, an
 //! integer array, a Fortran-ordered or strided view) is converted once by `numpy.asarray`.
+//!
+//! One state (the per-call path, where the binding's own cost is most of the time) is copied
+//! out of the array at once rather than borrowed through `numpy`'s borrow tracking: a copy of
+//! a few numbers costs less than taking and releasing a tracked borrow.
 
 use crate::errors;
-use numpy::{PyArray1, PyArray2, PyArray3, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
+use numpy::ndarray::ArrayView2;
+use numpy::{
+    PyArray1, PyArray2, PyArray3, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods, ToPyArray,
+};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 
@@ -77,13 +84,13 @@ pub fn states<'py>(obj: &Bound<'py, PyAny>, what: &str, n: usize) -> PyResult<St
         Ok(a) if a.is_c_contiguous() => a.clone(),
         _ => asarray(py, obj, what)?,
     };
-    let shape = array.shape().to_vec();
-    let rows = match shape.as_slice() {
+    let shape = array.shape();
+    let rows = match shape {
         [m] if *m == n => None,
         [rows, m] if *m == n => Some(*rows),
         _ => {
             let expected = format!("({n},) or (N, {n})");
-            let found = shape_text(&shape);
+            let found = shape_text(shape);
             return Err(errors::input(
                 what,
                 expected.clone(),
@@ -92,6 +99,11 @@ pub fn states<'py>(obj: &Bound<'py, PyAny>, what: &str, n: usize) -> PyResult<St
             ));
         }
     };
+    if rows.is_none() {
+        if let Ok(v) = array.to_vec() {
+            return Ok(States { data: Data::Owned(v), rows });
+        }
+    }
     let data = match array.try_readonly() {
         Ok(ro) => Data::Borrowed(ro),
         Err(_) => Data::Owned(array.to_vec()?),
@@ -137,9 +149,12 @@ pub fn vector<'py>(py: Python<'py>, v: &[f64]) -> Bound<'py, PyArray1<f64>> {
     PyArray1::from_slice(py, v)
 }
 
-/// A row-major `rows × cols` matrix as a new NumPy array.
+/// A row-major `rows × cols` matrix as a new NumPy array (made in its shape and filled: one
+/// array, not a vector and its reshaped view).
 pub fn matrix<'py>(py: Python<'py>, rows: usize, cols: usize, v: &[f64]) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    PyArray1::from_slice(py, v).reshape([rows, cols])
+    let view =
+        ArrayView2::from_shape((rows, cols), v).map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
+    Ok(view.to_pyarray(py))
 }
 
 /// A new zero array of shape `(rows, width)` for batch results.

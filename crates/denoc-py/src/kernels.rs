@@ -9,6 +9,7 @@ use crate::arrays::{self, States};
 use crate::errors::{self, IntoPy};
 use crate::robot::Robot;
 use denoc::dynamics::batch::{self, Kernel};
+use denoc::dynamics::{self, Workspace};
 use numpy::{PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use std::sync::Mutex;
@@ -49,25 +50,38 @@ impl Robot {
         let n = self.robot.dof();
         let names = kernel.inputs();
         let first = arrays::states(args[0].expect("q is required"), names[0], n)?;
-        let mut rest = Vec::with_capacity(names.len() - 1);
+        // at most 3 inputs (Kernel::inputs): no vectors to allocate on a one-state call
+        let mut rest: [Option<States<'py>>; 2] = [None, None];
         for (k, name) in names.iter().enumerate().skip(1) {
-            rest.push(arrays::optional_states(args[k], name, n, &first)?);
+            rest[k - 1] = Some(arrays::optional_states(args[k], name, n, &first)?);
         }
-        let others: Vec<(&str, &States<'_>)> = names[1..].iter().copied().zip(rest.iter()).collect();
-        arrays::same_layout((names[0], &first), &others, n)?;
-        let mut inputs: Vec<&[f64]> = vec![first.slice()];
-        inputs.extend(rest.iter().map(States::slice));
+        // every argument read first, then their layouts compared (as the messages expect)
+        for (name, s) in names[1..].iter().zip(&rest) {
+            if let Some(s) = s {
+                arrays::same_layout((names[0], &first), &[(name, s)], n)?;
+            }
+        }
+        let empty: &[f64] = &[];
+        let mut slots = [first.slice(), empty, empty];
+        for (slot, s) in slots[1..].iter_mut().zip(&rest) {
+            if let Some(s) = s {
+                *slot = s.slice();
+            }
+        }
+        let inputs = &slots[..names.len()];
         let matrix = kernel.width(n) != n || n == 1 && matches!(kernel, Kernel::Gim | Kernel::Coriolis);
         match first.rows {
             None => {
-                let mut out = vec![0.0; kernel.width(n)];
-                self.with_workspace(|ws| batch::batch_with(&self.robot, ws, kernel, &inputs, &mut out))
-                    .map_err(one_state_error)?;
-                if matrix {
-                    Ok(arrays::matrix(py, n, n, &out)?.into_any())
-                } else {
-                    Ok(arrays::vector(py, &out).into_any())
-                }
+                // the one-state kernel on the Robot's workspace, its result copied once, straight
+                // from the workspace into the new array
+                self.with_workspace(|ws| {
+                    let result = one_state(&self.robot, ws, kernel, inputs).map_err(errors::to_py)?;
+                    Ok(if matrix {
+                        arrays::matrix(py, n, n, result)?.into_any()
+                    } else {
+                        arrays::vector(py, result).into_any()
+                    })
+                })
             }
             Some(rows) => {
                 let array = if matrix {
@@ -83,9 +97,9 @@ impl Robot {
                     let robot = &self.robot;
                     let result = match pool() {
                         Some(pool) if rows >= PARALLEL_STATES => {
-                            py.detach(|| pool.install(|| batch::batch(robot, kernel, &inputs, out)))
+                            py.detach(|| pool.install(|| batch::batch(robot, kernel, inputs, out)))
                         }
-                        _ => self.with_workspace(|ws| batch::batch_with(robot, ws, kernel, &inputs, out)),
+                        _ => self.with_workspace(|ws| batch::batch_with(robot, ws, kernel, inputs, out)),
                     };
                     result.map_err(state_error)?;
                 }
@@ -95,12 +109,23 @@ impl Robot {
     }
 }
 
-/// The error of a one-state call (run as a batch of one): the kernel's own.
-fn one_state_error(e: denoc::Error) -> PyErr {
-    match e {
-        denoc::Error::InState { source, .. } => errors::to_py(*source),
-        other => errors::to_py(other),
-    }
+/// One state: the kernel's result in the workspace (row-major for a matrix), or the kernel's
+/// own error.
+fn one_state<'w>(
+    robot: &denoc::Robot,
+    ws: &'w mut Workspace,
+    kernel: Kernel,
+    x: &[&[f64]],
+) -> denoc::Result<&'w [f64]> {
+    Ok(match kernel {
+        Kernel::Gim => dynamics::gim(robot, ws, x[0])?.as_slice(),
+        Kernel::Inverse => dynamics::inverse_dynamics(robot, ws, x[0], x[1], x[2])?,
+        Kernel::Forward => dynamics::forward_dynamics(robot, ws, x[0], x[1], x[2])?,
+        Kernel::ForwardCholesky => dynamics::forward_dynamics_cholesky(robot, ws, x[0], x[1], x[2])?,
+        Kernel::Gravity => dynamics::gravity(robot, ws, x[0])?,
+        Kernel::Coriolis => dynamics::coriolis(robot, ws, x[0], x[1])?.as_slice(),
+        Kernel::NonlinearEffects => dynamics::nonlinear_effects(robot, ws, x[0], x[1])?,
+    })
 }
 
 /// A failing state of a batch: the exception of the kernel's error, with its `state`.

@@ -310,34 +310,38 @@ impl Analysis {
 
     /// The element i_rc at 1-based ``row``, ``col`` (either order: the GIM is symmetric).
     /// Raises :class:`denoc.OutOfRangeError` for a row or column outside 1..n.
-    fn element(&self, row: usize, col: usize) -> PyResult<Element> {
-        let n = self.dof();
+    fn element(slf: &Bound<'_, Self>, row: usize, col: usize) -> PyResult<Element> {
+        let this = slf.get();
+        let n = this.dof();
         for (what, i) in [("row", row), ("column", col)] {
             if i == 0 || i > n {
                 return Err(errors::to_py(denoc::Error::OutOfRange {
                     what: if what == "row" { "GIM row" } else { "GIM column" },
                     index: i,
                     count: n,
-                    arm: format!("arm '{}'", self.model()),
+                    arm: format!("arm '{}'", this.model()),
                 }));
             }
         }
         let (r, c) = if row >= col { (row - 1, col - 1) } else { (col - 1, row - 1) };
-        Ok(Element::gim(self.inner.clone(), r * (r + 1) / 2 + c))
+        Ok(Element::gim(this.inner.clone(), r * (r + 1) / 2 + c, slf.clone().into_any().unbind()))
     }
 
     /// Every element of the lower triangle, row by row: i11, i21, i22, i31, ...
     #[getter]
-    fn elements(&self) -> Vec<Element> {
-        let n = self.dof();
-        (0..n * (n + 1) / 2).map(|k| Element::gim(self.inner.clone(), k)).collect()
+    fn elements(slf: &Bound<'_, Self>) -> Vec<Element> {
+        let n = slf.get().dof();
+        (0..n * (n + 1) / 2)
+            .map(|k| Element::gim(slf.get().inner.clone(), k, slf.clone().into_any().unbind()))
+            .collect()
     }
 
     /// The gravity vector g(q), one :class:`denoc.Element` per joint (``row`` = the joint,
     /// ``col`` = None), with the same kind, joints, expression and ``to_sympy``.
     #[getter]
-    fn gravity(&self) -> Vec<Element> {
-        (0..self.dof()).map(|k| Element::gravity(self.inner.clone(), k)).collect()
+    fn gravity(slf: &Bound<'_, Self>) -> Vec<Element> {
+        let parent = || slf.clone().into_any().unbind();
+        (0..slf.get().dof()).map(|k| Element::gravity(slf.get().inner.clone(), k, parent())).collect()
     }
 
     /// True when every element is constant: the Coriolis and centrifugal terms then vanish.
@@ -372,14 +376,15 @@ impl Analysis {
     /// route also a constant GIM, a constant diagonal GIM and a zero gravity vector, each a
     /// :class:`denoc.Conditions`.
     #[getter]
-    fn conditions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+    fn conditions<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyList>> {
+        let (py, this) = (slf.py(), slf.get());
         let out = PyList::empty(py);
-        for e in self.elements() {
+        for e in Analysis::elements(slf) {
             for c in e.condition_records(py)? {
                 out.append(c)?;
             }
         }
-        if let Route::Symbolic(a) = &self.inner.route {
+        if let Route::Symbolic(a) = &this.inner.route {
             for (target, c) in [
                 ("constant GIM", &a.gim_constant),
                 ("constant diagonal GIM", &a.gim_constant_diagonal),
@@ -475,8 +480,7 @@ impl Analysis {
 
     fn __repr__(&self) -> String {
         let n = self.dof();
-        let count =
-            |kind: &str| (0..n * (n + 1) / 2).filter(|&k| Element::gim(self.inner.clone(), k).kind() == kind).count();
+        let count = |kind: &str| (0..n * (n + 1) / 2).filter(|&k| Element::kind_at(&self.inner, k) == kind).count();
         format!(
             "<denoc.Analysis '{}' ({} route, {n} joints: {} zero, {} constant, {} varying elements)>",
             self.model(),
@@ -493,9 +497,11 @@ impl Analysis {
     }
 
     /// An HTML table for Jupyter: element, kind, joints, amplitude, expression, conditions.
-    fn _repr_html_(&self, py: Python<'_>) -> PyResult<String> {
-        let title = format!("{} — {} analysis of the GIM", self.model(), self.route());
-        let rows: Vec<Bound<'_, PyAny>> = self.elements().iter().map(|e| e.html_row(py)).collect::<PyResult<_>>()?;
+    fn _repr_html_(slf: &Bound<'_, Self>) -> PyResult<String> {
+        let (py, this) = (slf.py(), slf.get());
+        let title = format!("{} — {} analysis of the GIM", this.model(), this.route());
+        let rows: Vec<Bound<'_, PyAny>> =
+            Analysis::elements(slf).iter().map(|e| e.html_row(py)).collect::<PyResult<_>>()?;
         py.import("denoc._html")?.getattr("analysis_table")?.call1((title, rows))?.extract()
     }
 

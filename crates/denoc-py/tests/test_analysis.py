@@ -236,3 +236,13 @@ def test_reprs_and_docstrings():
     assert len(a) == 6
     for obj in [denoc.analyze, denoc.Analysis, denoc.Element, denoc.Analysis.element, denoc.Element.to_sympy]:
         assert obj.__doc__ and len(obj.__doc__) > 40, obj
+
+
+def test_an_element_pickles_as_an_element_of_its_analysis():
+    import pickle
+
+    a = denoc.analyze(denoc.load("saha2006-fig3-symbolic"), symbolic=True)
+    for e in (a.element(3, 2), a.elements[0], a.gravity[1]):
+        back = pickle.loads(pickle.dumps(e))
+        assert (back.row, back.col, back.kind, back.expression) == (e.row, e.col, e.kind, e.expression)
+        assert back.conditions == e.conditions

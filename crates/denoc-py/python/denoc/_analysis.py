@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import List, Optional
+from typing import Any, List, Optional
 
 
 @dataclass(frozen=True)
@@ -44,3 +44,9 @@ class Condition:
 
     def __str__(self) -> str:
         return f"{self.target}: {self.text}"
+
+
+def _element_of(analysis: Any, part: str, k: int) -> Any:
+    """Element ``k`` of an analysis (unpickling a :class:`denoc.Element`): of the lower
+    triangle row by row for ``part == "gim"``, of the gravity vector for ``"gravity"``."""
+    return (analysis.elements if part == "gim" else analysis.gravity)[k]

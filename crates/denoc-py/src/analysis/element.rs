@@ -28,6 +28,8 @@ enum Which {
 pub struct Element {
     inner: Arc<Inner>,
     which: Which,
+    /// The `denoc.Analysis` it belongs to (an element pickles as "element k of that analysis").
+    parent: Py<PyAny>,
 }
 
 /// A `denoc.Conditions` of the library's conditions.
@@ -97,12 +99,17 @@ fn fourier_structure<'py>(py: Python<'py>, f: &denoc::analysis::TrigPoly) -> PyR
 }
 
 impl Element {
-    pub(crate) fn gim(inner: Arc<Inner>, k: usize) -> Element {
-        Element { inner, which: Which::Gim(k) }
+    pub(crate) fn gim(inner: Arc<Inner>, k: usize, parent: Py<PyAny>) -> Element {
+        Element { inner, which: Which::Gim(k), parent }
     }
 
-    pub(crate) fn gravity(inner: Arc<Inner>, k: usize) -> Element {
-        Element { inner, which: Which::Gravity(k) }
+    pub(crate) fn gravity(inner: Arc<Inner>, k: usize, parent: Py<PyAny>) -> Element {
+        Element { inner, which: Which::Gravity(k), parent }
+    }
+
+    /// The class of the GIM element `k` (lower triangle, row by row) of an analysis.
+    pub(crate) fn kind_at(inner: &Inner, k: usize) -> &str {
+        inner.json["elements"][k]["class"].as_str().unwrap_or("")
     }
 
     fn json(&self) -> &serde_json::Value {
@@ -309,6 +316,18 @@ impl Element {
     fn _repr_html_(&self, py: Python<'_>) -> PyResult<String> {
         let row = self.html_row(py)?;
         py.import("denoc._html")?.getattr("analysis_table")?.call1((py.None(), vec![row]))?.extract()
+    }
+
+    /// Pickle support: an element pickles as "element k of its analysis" (the analysis
+    /// pickles by its inputs and runs again when unpickled).
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        let f = py.import("denoc._analysis")?.getattr("_element_of")?;
+        let (part, k) = match self.which {
+            Which::Gim(k) => ("gim", k),
+            Which::Gravity(k) => ("gravity", k),
+        };
+        let args = (self.parent.clone_ref(py), part, k);
+        PyTuple::new(py, [f.into_any(), args.into_pyobject(py)?.into_any()])
     }
 
     fn __repr__(&self) -> String {

@@ -25,6 +25,7 @@ fn _denoc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<robot::Robot>()?;
     m.add_function(wrap_pyfunction!(robot::load, m)?)?;
     m.add_function(wrap_pyfunction!(robot::loads, m)?)?;
+    m.add_function(wrap_pyfunction!(robot::check, m)?)?;
     m.add_function(wrap_pyfunction!(robot::_unpickle_robot, m)?)?;
     m.add_function(wrap_pyfunction!(bundled_models, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;

@@ -133,6 +133,27 @@ pub(crate) fn load_model(model: &str, tip: Option<String>, set: Vec<(String, f64
     Ok(Robot { urdf: urdf.map(|text| (text, options.tip)), ..Robot::from_spec(spec, symbolic, set)? })
 }
 
+/// Every problem of a model, as ``denoc check`` lists them: errors (the model is refused)
+/// and warnings, as a list of :class:`denoc.Problem`, errors first. Unlike :func:`load`, an
+/// invalid model is not an exception here (its problems are the answer); a model that cannot
+/// be read or parsed still raises :class:`denoc.ModelError` or :class:`denoc.FileError`.
+#[pyfunction]
+#[pyo3(signature = (model, *, tip = None))]
+pub fn check(py: Python<'_>, model: std::path::PathBuf, tip: Option<String>) -> PyResult<Bound<'_, PyList>> {
+    let shown = model.display().to_string();
+    let model = model
+        .to_str()
+        .ok_or_else(|| errors::option("model", &shown, "the path is not valid UTF-8: rename the file"))?;
+    let spec = model::load_spec(model, &LoadOptions { tip }).py()?;
+    let mut problems = denoc::Robot::check(&spec);
+    if problems.iter().all(|p| p.severity != model::Severity::Error) {
+        // what only the dynamics show (a GIM singular everywhere)
+        problems.extend(denoc::dynamics::check_dynamics(&denoc::Robot::new(spec).py()?).py()?);
+    }
+    problems.sort_by_key(|p| p.severity != model::Severity::Error);
+    errors::problems(py, &problems)
+}
+
 /// Load a model from its text: URDF (XML) or denoc TOML. ``format`` is ``"urdf"`` or
 /// ``"toml"``; by default a text whose first non-blank character is ``<`` is URDF.
 /// ``source`` names the model in messages.

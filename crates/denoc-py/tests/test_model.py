@@ -197,3 +197,16 @@ def test_a_robot_renders_as_an_escaped_table_in_jupyter():
     html = arm._repr_html_()
     assert html.startswith("<table") and html.count("<tr>") == 2  # header and one joint
     assert "j&lt;1&gt;" in html and "<b>" not in html and "j<1>" not in html
+
+
+def test_check_lists_the_problems_of_an_invalid_model_instead_of_raising(tmp_path):
+    bad = tmp_path / "bad.urdf"
+    bad.write_text(one_link('ixx="-0.1" iyy="0.1" izz="0.1"'))
+    problems = denoc.check(bad)
+    assert problems and problems[0].severity == "error" and (problems[0].name, problems[0].field) == ("l1", "inertia")
+    with pytest.raises(denoc.ModelError) as e:
+        denoc.load(bad)
+    assert [str(p) for p in e.value.problems] == [str(p) for p in problems if p.severity == "error"]
+    assert denoc.check("ur5") == []
+    with pytest.raises(denoc.FileError):
+        denoc.check(tmp_path / "missing.urdf")

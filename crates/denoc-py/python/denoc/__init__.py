@@ -12,7 +12,7 @@ for a constant, decoupled GIM::
 Guide: docs/python.md of the repository.
 """
 
-from ._denoc import Robot, __version__, _unpickle_robot, bundled_models, load, loads
+from ._denoc import Robot, __version__, _unpickle_robot, bundled_models, check, load, loads
 from ._denoc import Simulation, _unpickle_simulation, simulate
 from ._analysis import Condition, Conditions
 from ._denoc import Analysis, Element, analyze
@@ -44,6 +44,7 @@ __all__ = [
     "Robot",
     "load",
     "loads",
+    "check",
     "bundled_models",
     "simulate",
     "Simulation",

@@ -820,3 +820,41 @@ fn angles_within_1e_12_of_90_degrees_are_exact_as_docs_model_format_says() {
     assert_ne!(yaw("1.57079632679"), 0.0);
     assert_ne!(yaw("1.5708"), 0.0);
 }
+
+/// A side-branch link with a non-physical inertia cannot hide inside the physical sum it is
+/// lumped into: it is refused by name.
+#[test]
+fn a_non_physical_link_lumped_into_the_chain_is_refused_by_name() {
+    let link = |name: &str, ixx: f64| {
+        format!(
+            r#"<link name="{name}"><inertial><mass value="1"/><inertia ixx="{ixx}" iyy="0.1" izz="0.1" ixy="0" ixz="0" iyz="0"/></inertial></link>"#
+        )
+    };
+    let joint = |name: &str, parent: &str, child: &str, x: f64| {
+        format!(
+            r#"<joint name="{name}" type="revolute"><parent link="{parent}"/><child link="{child}"/><origin xyz="{x} 0 0"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#
+        )
+    };
+    let urdf = |right_ixx: f64| {
+        format!(
+            r#"<robot name="fork"><link name="base"/>{}{}{}{}{}{}</robot>"#,
+            link("l1", 0.1),
+            link("left", 0.1),
+            link("right", right_ixx),
+            joint("j1", "base", "l1", 0.0),
+            joint("jl", "l1", "left", 0.3),
+            joint("jr", "l1", "right", -0.3)
+        )
+    };
+    // physical: the chain to "left" with "right" lumped into l1 loads
+    assert!(denoc::model::urdf::parse_str(&urdf(0.1), "fork.urdf", Some("left")).is_ok());
+    // right's inertia is not positive semidefinite; the lumped l1 + right would be
+    match denoc::model::urdf::parse_str(&urdf(-0.1), "fork.urdf", Some("left")) {
+        Err(denoc::Error::InvalidModel { file, problems }) => {
+            assert_eq!(file, "fork.urdf");
+            assert_eq!((problems[0].name.as_str(), problems[0].field.as_str()), ("right", "inertia"), "{problems:?}");
+            assert!(problems[0].message.contains("lumped"), "{}", problems[0].message);
+        }
+        other => panic!("expected InvalidModel, got {other:?}"),
+    }
+}

@@ -66,7 +66,7 @@
 use super::samples::STANDARD_GRAVITY;
 #[cfg(doc)]
 use super::Robot;
-use super::{Inertial, JointSpec, Limits, LinkSpec, RobotSpec};
+use super::{check_inertial, Inertial, JointSpec, Limits, LinkSpec, Problem, RobotSpec, Severity};
 use crate::model::lines::LineIndex;
 use crate::spatial::{JointKind, Mat3, Sym3, TwistPropagation, Vec3};
 use crate::text::truncated;
@@ -136,7 +136,11 @@ pub fn parse_str(text: &str, source: &str, tip: Option<&str>) -> Result<RobotSpe
     for &j in &path {
         refuse_unsupported(&urdf.joints[j]).map_err(|m| err(outline.line("joint", &urdf.joints[j].name), m))?;
     }
-    Ok(tree.build(&path, source))
+    let (spec, hidden) = tree.build(&path, source);
+    if !hidden.is_empty() {
+        return Err(Error::InvalidModel { file: source.to_string(), problems: hidden });
+    }
+    Ok(spec)
 }
 
 /// The link/joint structure of a URDF, checked to be a tree with one root.
@@ -309,11 +313,14 @@ impl<'u> Tree<'u> {
     }
 
     /// The spec of the chain `path` (joint indices from the root): fixed joints merged,
-    /// side branches lumped, the base's inertia dropped.
-    fn build(&self, path: &[usize], source: &str) -> RobotSpec {
+    /// side branches lumped, the base's inertia dropped; with the error-level problems of
+    /// the links lumped into another one (their own mass properties, which the lumped body's
+    /// check would no longer see: a non-physical link can hide inside a physical sum).
+    fn build(&self, path: &[usize], source: &str) -> (RobotSpec, Vec<Problem>) {
         let urdf = self.urdf;
         let mut joints = Vec::new();
         let mut links = Vec::new();
+        let mut hidden = Vec::new();
         // Mass properties of the current body (None: the fixed base) in its frame, and the
         // placement of the current chain link in that frame.
         let mut body: Option<(String, Vec<Piece>)> = None;
@@ -335,6 +342,7 @@ impl<'u> Tree<'u> {
                 continue;
             };
             if let Some((name, pieces)) = body.take() {
+                hidden.extend(self.lumped_problems(&pieces));
                 links.push(LinkSpec { name, inertial: lumped(&pieces) });
             }
             joints.push(JointSpec {
@@ -348,9 +356,10 @@ impl<'u> Tree<'u> {
             link_in_body = TwistPropagation::identity();
         }
         if let Some((name, pieces)) = body {
+            hidden.extend(self.lumped_problems(&pieces));
             links.push(LinkSpec { name, inertial: lumped(&pieces) });
         }
-        RobotSpec {
+        let spec = RobotSpec {
             name: if urdf.name.is_empty() { source.to_string() } else { urdf.name.clone() },
             source: source.to_string(),
             base: urdf.links[self.root()].name.clone(),
@@ -358,7 +367,28 @@ impl<'u> Tree<'u> {
             joints,
             links,
             dh: None,
+        };
+        (spec, hidden)
+    }
+
+    /// The error-level problems of each piece of a body made of several links (a body of
+    /// one link is checked as a link of the spec).
+    fn lumped_problems(&self, pieces: &[Piece]) -> Vec<Problem> {
+        if pieces.len() < 2 {
+            return Vec::new();
         }
+        pieces
+            .iter()
+            .flat_map(|p| {
+                let name = &self.urdf.links[p.link].name;
+                check_inertial(name, p.mass, &p.com.to_array(), &p.inertia).into_iter().map(move |mut problem| {
+                    problem.message =
+                        format!("{} (a link lumped into the chain: {name} is held fixed to it)", problem.message);
+                    problem
+                })
+            })
+            .filter(|p| p.severity == Severity::Error)
+            .collect()
     }
 
     /// The mass properties of `link` and of every branch below it except the one through
@@ -368,7 +398,7 @@ impl<'u> Tree<'u> {
         let mut out = Vec::new();
         let mut stack = vec![(link, link_in_body.clone())];
         while let Some((l, placement)) = stack.pop() {
-            out.extend(piece(&self.urdf.links[l].inertial, &placement));
+            out.extend(piece(&self.urdf.links[l].inertial, &placement, l));
             for &j in &self.children[l] {
                 if Some(j) != skip {
                     stack.push((self.ends[j].1, placement.then(&origin(&self.urdf.joints[j].origin))));
@@ -442,6 +472,8 @@ fn limits(joint: &urdf_rs::Joint) -> Option<Limits> {
 /// all in the body's frame.
 #[derive(Clone, Debug)]
 struct Piece {
+    /// The URDF link it is the inertial of.
+    link: usize,
     mass: f64,
     com: Vec3,
     inertia: Sym3,
@@ -449,7 +481,7 @@ struct Piece {
 
 /// A URDF `<inertial>` of a link placed in the body frame by `link_in_body`; `None` for a
 /// link without mass or inertia.
-fn piece(inertial: &urdf_rs::Inertial, link_in_body: &TwistPropagation) -> Option<Piece> {
+fn piece(inertial: &urdf_rs::Inertial, link_in_body: &TwistPropagation, link: usize) -> Option<Piece> {
     let t = &inertial.inertia;
     let inertia = Sym3::new(t.ixx, t.iyy, t.izz, t.ixy, t.ixz, t.iyz);
     if inertial.mass.value == 0.0 && inertia.max_abs() == 0.0 {
@@ -459,7 +491,7 @@ fn piece(inertial: &urdf_rs::Inertial, link_in_body: &TwistPropagation) -> Optio
     // inertia frame axes in the body frame: R_body = R_link · R_rpy
     let rotation = link_in_body.rotation.mul_mat(&frame.rotation);
     let inertia = if rotation == Mat3::identity() { inertia } else { inertia.rotated(&rotation) };
-    Some(Piece { mass: inertial.mass.value, com: link_in_body.point_to_parent(&frame.translation), inertia })
+    Some(Piece { link, mass: inertial.mass.value, com: link_in_body.point_to_parent(&frame.translation), inertia })
 }
 
 /// The pieces as one body: m = Σ m_k, c = Σ m_k c_k / m,

@@ -3,7 +3,12 @@
 //! Kinematics, composite inertias, the GIM, gravity and inverse dynamics only add, subtract
 //! and multiply, so they run unchanged on `f64` and on the symbolic trig-polynomial type of
 //! the analysis module. Anything that divides or compares (forward dynamics, Cholesky,
-//! validation) is written for `f64` only.
+//! validation) is written for `f64` only. [`Dual`] runs the same kernels in forward-mode
+//! automatic differentiation (the derivatives of [`crate::dynamics::inverse_derivatives`]).
+
+mod dual;
+
+pub use dual::Dual;
 
 use std::fmt::Debug;
 use std::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};

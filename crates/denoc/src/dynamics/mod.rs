@@ -12,7 +12,10 @@
 //! * `*_from_workspace(robot, ws, ...)` use the positions already in the workspace
 //!   (set by [`Workspace::set_positions`] or by an earlier call).
 //!
-//! Forward dynamics and the Coriolis matrix are `f64` only.
+//! Forward dynamics and the Coriolis matrix are `f64` only. The first derivatives of the
+//! inverse and forward dynamics ([`inverse_derivatives`], [`forward_derivatives`],
+//! [`gravity_derivatives`]) run the generic kernels on the dual scalar
+//! [`crate::scalar::Dual`], on a [`DerivativeWorkspace`].
 //!
 //! Frames: all quantities of link i are expressed in its own frame, origin O_i on joint
 //! axis i, z along the axis (the compiled frame of [`crate::Robot`]). Every kernel walks the
@@ -23,6 +26,7 @@ pub mod batch;
 #[cfg(test)]
 mod branched;
 mod coriolis;
+mod derivatives;
 mod forward;
 mod gim;
 mod gravity;
@@ -34,6 +38,9 @@ mod regularity;
 mod workspace;
 
 pub use coriolis::coriolis;
+pub use derivatives::{
+    forward_derivatives, gravity_derivatives, inverse_derivatives, minverse, DerivativeWorkspace, LANES,
+};
 pub use forward::{forward_dynamics, forward_dynamics_cholesky, nonlinear_effects};
 pub use gim::{gim, gim_from_positions};
 pub use gravity::{gravity, gravity_from_positions};

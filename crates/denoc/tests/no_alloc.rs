@@ -111,3 +111,22 @@ fn a_batch_allocates_nothing_per_state() {
         );
     }
 }
+
+#[test]
+fn derivative_kernels_allocate_nothing() {
+    let _turn = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+    // 11 joints: 22 directions, three dual passes with the last one padded
+    let robot = Robot::new(random_chain(11, 5, 0.3)).unwrap();
+    let mut dws = dynamics::DerivativeWorkspace::new(&robot);
+    let q: Vec<f64> = (0..11).map(|k| 0.1 * k as f64 - 0.4).collect();
+    let (qd, qdd, tau) = ([0.5; 11], [-0.3; 11], [2.0; 11]);
+    let before = on_this_thread();
+    for _ in 0..10 {
+        std::hint::black_box(dynamics::inverse_derivatives(&robot, &mut dws, &q, &qd, &qdd).unwrap());
+        std::hint::black_box(dynamics::forward_derivatives(&robot, &mut dws, &q, &qd, &tau).unwrap());
+        std::hint::black_box(dynamics::gravity_derivatives(&robot, &mut dws, &q).unwrap());
+        std::hint::black_box(dynamics::minverse(&robot, &mut dws, &q).unwrap());
+    }
+    let after = on_this_thread();
+    assert_eq!(after - before, 0, "derivative kernels allocated {} times", after - before);
+}

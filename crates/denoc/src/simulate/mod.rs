@@ -15,7 +15,7 @@
 //!
 //! Joint `i` in code is joint `i + 1` in the reports. [`run`] sets a simulation up by names
 //! (controller, trajectory, bandwidth: a [`Scenario`]), as `denoc simulate` and the report
-//! ask for it.
+//! ask for it. [`linearize`] gives the Jacobians of the plant's state equation.
 //!
 //! ```
 //! use denoc::simulate::{self, mean_gim_diagonal, GravityCompensatedPd, PdGains, SimulationOptions};
@@ -32,6 +32,7 @@
 
 mod controller;
 mod integrator;
+mod linearize;
 mod metrics;
 mod record;
 mod scenario;
@@ -43,6 +44,7 @@ pub use controller::{
     gim_diagonal, mean_gim_diagonal, ComputedTorque, Controller, GravityCompensatedPd, JointState, Pd, PdGains, Pid,
     PidGains, ZeroTorque,
 };
+pub use linearize::linearize;
 pub use integrator::{integrate, IntegrationStats, Method, OdeSystem, Step, Tolerances, MAX_RK4_STEPS};
 pub use metrics::{
     coupling_share, energy_drift, torque_parts, tracking, Energy, EnergyDrift, EnergyMeter, TorqueParts,

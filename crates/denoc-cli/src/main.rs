@@ -227,6 +227,9 @@ struct DynamicsArgs {
     /// Joint forces, for forward dynamics (N·m or N)
     #[arg(long, value_name = "TAU", value_parser = joint_vector, allow_hyphen_values = true)]
     tau: Option<JointVector>,
+    /// Also the first derivatives: ∂τ/∂q, ∂τ/∂q̇ (with --qdd), ∂q̈/∂q, ∂q̈/∂q̇ (with --tau) and M⁻¹
+    #[arg(long)]
+    derivatives: bool,
     /// Print one JSON object instead of tables
     #[arg(long)]
     json: bool,
@@ -303,6 +306,7 @@ fn run(cli: Cli) -> anyhow::Result<bool> {
                 qd: a.qd.as_ref().map(|v| v.0.as_slice()),
                 qdd: a.qdd.as_ref().map(|v| v.0.as_slice()),
                 tau: a.tau.as_ref().map(|v| v.0.as_slice()),
+                derivatives: a.derivatives,
             };
             let d = cmd::dynamics::compute(&robot, &state)?;
             if let Some(s) = d.singular {

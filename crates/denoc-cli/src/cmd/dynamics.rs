@@ -1,8 +1,8 @@
-//! `denoc dynamics MODEL --q Q [--qd QD] [--qdd QDD] [--tau TAU] [--json]`.
+//! `denoc dynamics MODEL --q Q [--qd QD] [--qdd QDD] [--tau TAU] [--derivatives] [--json]`.
 
 use crate::format::{joints, matrix, num, Align, Table};
 use anyhow::bail;
-use denoc::dynamics::{self, check_vector, JointMatrix, Workspace};
+use denoc::dynamics::{self, check_vector, DerivativeWorkspace, JointMatrix, Workspace};
 use denoc::text::terminal_safe;
 use denoc::Robot;
 use serde::Serialize;
@@ -17,11 +17,14 @@ pub struct State<'a> {
     pub qdd: Option<&'a [f64]>,
     /// Joint forces τ.
     pub tau: Option<&'a [f64]>,
+    /// Also the first derivatives of the dynamics ([`Derivatives`]).
+    pub derivatives: bool,
 }
 
 /// Everything `dynamics` prints; the JSON object has exactly the keys `dof`, `joints`, `gim`,
-/// `coriolis`, `gravity`, `inverse`, `forward`; `inverse` and `forward` are `null` when their
-/// inputs were not given, `forward` also when the GIM is singular at `q` (see [`Self::singular`]).
+/// `coriolis`, `gravity`, `inverse`, `forward` (and those of [`Derivatives`] with
+/// `--derivatives`); `inverse` and `forward` are `null` when their inputs were not given,
+/// `forward` also when the GIM is singular at `q` (see [`Self::singular`]).
 #[derive(Serialize)]
 pub struct Dynamics {
     /// Number of joints n.
@@ -38,9 +41,80 @@ pub struct Dynamics {
     pub inverse: Option<Vec<f64>>,
     /// q̈ = I⁻¹(τ − C q̇ − g), when τ is given (q̇ = 0 when absent) and I(q) is invertible.
     pub forward: Option<Vec<f64>>,
+    /// The first derivatives, with `--derivatives` (their keys are absent otherwise).
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub derivatives: Option<Derivatives>,
     /// Why `forward` is missing although `--tau` was given: the GIM's failing pivot.
     #[serde(skip)]
     pub singular: Option<Singular>,
+}
+
+/// The first derivatives of the dynamics (`--derivatives`), n x n row-major nested lists,
+/// entry (i, j) = ∂output_i/∂input_j; a key is `null` when its inputs were not given or the
+/// GIM is singular at `q`.
+#[derive(Serialize)]
+pub struct Derivatives {
+    /// ∂τ/∂q of the inverse dynamics at (q, q̇, q̈), when q̈ is given.
+    pub dtau_dq: Option<Vec<Vec<f64>>>,
+    /// ∂τ/∂q̇ at (q, q̇, q̈), when q̈ is given.
+    pub dtau_dqd: Option<Vec<Vec<f64>>>,
+    /// ∂q̈/∂q of the forward dynamics at (q, q̇, τ), when τ is given.
+    pub dqdd_dq: Option<Vec<Vec<f64>>>,
+    /// ∂q̈/∂q̇ at (q, q̇, τ), when τ is given.
+    pub dqdd_dqd: Option<Vec<Vec<f64>>>,
+    /// M⁻¹(q) = ∂q̈/∂τ.
+    pub minv: Option<Vec<Vec<f64>>>,
+}
+
+impl Derivatives {
+    /// The derivatives the inputs allow; a singular GIM leaves the forward ones and M⁻¹ `None`.
+    fn compute(robot: &Robot, s: &State, qd: &[f64], singular: bool) -> anyhow::Result<Derivatives> {
+        let mut ws = DerivativeWorkspace::new(robot);
+        let (mut dtau_dq, mut dtau_dqd, mut dqdd_dq, mut dqdd_dqd, mut minv) = (None, None, None, None, None);
+        if let Some(qdd) = s.qdd {
+            let (dq, dqd) = dynamics::inverse_derivatives(robot, &mut ws, s.q, qd, qdd)?;
+            (dtau_dq, dtau_dqd) = (Some(dq.to_rows()), Some(dqd.to_rows()));
+        }
+        if !singular {
+            match s.tau {
+                Some(tau) => {
+                    let (_, dq, dqd, m) = dynamics::forward_derivatives(robot, &mut ws, s.q, qd, tau)?;
+                    (dqdd_dq, dqdd_dqd, minv) = (Some(dq.to_rows()), Some(dqd.to_rows()), Some(m.to_rows()));
+                }
+                None => match dynamics::minverse(robot, &mut ws, s.q) {
+                    Ok(m) => minv = Some(m.to_rows()),
+                    Err(denoc::Error::SingularInertia { .. }) => {}
+                    Err(e) => return Err(e.into()),
+                },
+            }
+        }
+        let d = Derivatives { dtau_dq, dtau_dqd, dqdd_dq, dqdd_dqd, minv };
+        for (name, m, flags) in d.named() {
+            if let Some(m) = m {
+                let inputs: Vec<(&str, &[f64])> = [("--q", Some(s.q)), ("--qd", s.qd), ("--qdd", s.qdd), ("--tau", s.tau)]
+                    .into_iter()
+                    .filter(|(f, _)| flags.contains(f))
+                    .filter_map(|(f, v)| v.map(|v| (f, v)))
+                    .collect();
+                finite(robot, name, robot.dof(), m.iter().flatten(), &inputs)?;
+            }
+        }
+        Ok(d)
+    }
+
+    /// (title, matrix, the inputs it depends on) in print order.
+    #[allow(clippy::type_complexity)]
+    fn named(&self) -> [(&'static str, Option<&Vec<Vec<f64>>>, &'static [&'static str]); 5] {
+        const INVERSE: &[&str] = &["--q", "--qd", "--qdd"];
+        const FORWARD: &[&str] = &["--q", "--qd", "--tau"];
+        [
+            ("the inverse-dynamics derivative ∂τ/∂q", self.dtau_dq.as_ref(), INVERSE),
+            ("the inverse-dynamics derivative ∂τ/∂q̇", self.dtau_dqd.as_ref(), INVERSE),
+            ("the forward-dynamics derivative ∂q̈/∂q", self.dqdd_dq.as_ref(), FORWARD),
+            ("the forward-dynamics derivative ∂q̈/∂q̇", self.dqdd_dqd.as_ref(), FORWARD),
+            ("the inverse GIM M⁻¹(q) = ∂q̈/∂τ", self.minv.as_ref(), &["--q"]),
+        ]
+    }
 }
 
 /// The pivot of the LDLᵀ/Cholesky factorization of I(q) that is not positive.
@@ -120,7 +194,8 @@ pub fn compute(robot: &Robot, s: &State) -> anyhow::Result<Dynamics> {
     if let Some(v) = &forward {
         finite(robot, "the forward dynamics q̈", 1, v.iter(), &inputs(&["--q", "--qd", "--tau"]))?;
     }
-    Ok(Dynamics { dof: n, joints: robot.joint_names(), gim, coriolis, gravity, inverse, forward, singular })
+    let derivatives = if s.derivatives { Some(Derivatives::compute(robot, s, qd, singular.is_some())?) } else { None };
+    Ok(Dynamics { dof: n, joints: robot.joint_names(), gim, coriolis, gravity, inverse, forward, derivatives, singular })
 }
 
 /// Refuse a result with a NaN or an infinity: the inputs (or the model's numbers) are so large
@@ -213,6 +288,22 @@ pub fn render(robot: &Robot, s: &State, d: &Dynamics) -> String {
         (true, Some(_)) => out.push_str("  (forward dynamics undefined: the GIM is singular at this q)\n"),
         (true, None) => out.push_str("  (forward dynamics needs --tau)\n"),
         (false, _) => {}
+    }
+    if let Some(derivatives) = &d.derivatives {
+        let singular = "(undefined: the GIM is singular at this q)";
+        let missing = ["(needs --qdd)", "(needs --qdd)", "(needs --tau)", "(needs --tau)", singular];
+        for (k, (title, m, _)) in derivatives.named().into_iter().enumerate() {
+            let title = title.trim_start_matches("the ");
+            let title = title[..1].to_uppercase() + &title[1..];
+            match m {
+                Some(m) => {
+                    out.push_str(&format!("\n{title}\n"));
+                    out.push_str(&matrix(&d.joints, m));
+                }
+                None if k >= 2 && d.singular.is_some() => out.push_str(&format!("\n{title}: {singular}\n")),
+                None => out.push_str(&format!("\n{title}: {}\n", missing[k])),
+            }
+        }
     }
     out
 }

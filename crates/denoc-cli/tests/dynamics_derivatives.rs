@@ -14,7 +14,8 @@ fn rows(v: &Value) -> Vec<Vec<f64>> {
 
 #[test]
 fn derivatives_flag_adds_the_five_matrices() {
-    let (q, qd, qdd, tau) = ([0.3, -0.5, 0.1, 0.4], [0.5, 1.0, -0.2, 0.3], [1.0, -2.0, 0.5, 0.0], [2.0, -1.0, 3.0, 0.5]);
+    let (q, qd, qdd, tau) =
+        ([0.3, -0.5, 0.1, 0.4], [0.5, 1.0, -0.2, 0.3], [1.0, -2.0, 0.5, 0.0], [2.0, -1.0, 3.0, 0.5]);
     let list = |v: &[f64]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(",");
     let (sq, sqd, sqdd, stau) = (list(&q), list(&qd), list(&qdd), list(&tau));
     let args = ["dynamics", "scara", "--q", &sq, "--qd", &sqd, "--qdd", &sqdd, "--tau", &stau, "--derivatives"];
@@ -37,9 +38,10 @@ fn derivatives_flag_adds_the_five_matrices() {
 
 #[test]
 fn derivatives_without_their_inputs_are_null_and_absent_without_the_flag() {
-    let json: Value =
-        serde_json::from_str(&denoc(["dynamics", "planar-2r", "--q", "0.3,-0.8", "--derivatives", "--json"]).expect_code(0).stdout)
-            .unwrap();
+    let json: Value = serde_json::from_str(
+        &denoc(["dynamics", "planar-2r", "--q", "0.3,-0.8", "--derivatives", "--json"]).expect_code(0).stdout,
+    )
+    .unwrap();
     for key in ["dtau_dq", "dtau_dqd", "dqdd_dq", "dqdd_dqd"] {
         assert!(json[key].is_null(), "{key}: {}", json[key]);
     }
@@ -47,6 +49,7 @@ fn derivatives_without_their_inputs_are_null_and_absent_without_the_flag() {
     let text = denoc(["dynamics", "planar-2r", "--q", "0.3,-0.8", "--derivatives"]).expect_code(0).stdout;
     assert!(text.contains("∂τ/∂q: (needs --qdd)") && text.contains("∂q̈/∂q̇: (needs --tau)"), "{text}");
     let plain: Value =
-        serde_json::from_str(&denoc(["dynamics", "planar-2r", "--q", "0.3,-0.8", "--json"]).expect_code(0).stdout).unwrap();
+        serde_json::from_str(&denoc(["dynamics", "planar-2r", "--q", "0.3,-0.8", "--json"]).expect_code(0).stdout)
+            .unwrap();
     assert!(plain.get("minv").is_none() && plain.get("dtau_dq").is_none());
 }

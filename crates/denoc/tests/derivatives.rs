@@ -143,8 +143,12 @@ fn derivatives_match_central_differences_on_random_chains() {
     for (n, seed, robot) in chains() {
         prismatic += robot.joints().iter().filter(|j| j.kind == denoc::spatial::JointKind::Prismatic).count();
         let mut rng = ChaCha8Rng::seed_from_u64(seed + 500);
-        let (q, qd, qdd, tau) =
-            (random_vector(&mut rng, n, 2.0), random_vector(&mut rng, n, 1.5), random_vector(&mut rng, n, 1.0), random_vector(&mut rng, n, 5.0));
+        let (q, qd, qdd, tau) = (
+            random_vector(&mut rng, n, 2.0),
+            random_vector(&mut rng, n, 1.5),
+            random_vector(&mut rng, n, 1.0),
+            random_vector(&mut rng, n, 5.0),
+        );
         let mut ws = Workspace::new(&robot);
         let mut dws = DerivativeWorkspace::new(&robot);
         let (dq, dv) = dynamics::inverse_derivatives(&robot, &mut dws, &q, &qd, &qdd).unwrap();
@@ -157,7 +161,8 @@ fn derivatives_match_central_differences_on_random_chains() {
         let fd_v = central(n, &qd, |x| dynamics::forward_dynamics(&robot, &mut ws, &q, x, &tau).unwrap().to_vec());
         let dg = slice(dynamics::gravity_derivatives(&robot, &mut dws, &q).unwrap());
         let g_q = central(n, &q, |x| dynamics::gravity(&robot, &mut ws, x).unwrap().to_vec());
-        let devs = [rel_dev(&dq, &id_q), rel_dev(&dv, &id_v), rel_dev(&aq, &fd_q), rel_dev(&av, &fd_v), rel_dev(&dg, &g_q)];
+        let devs =
+            [rel_dev(&dq, &id_q), rel_dev(&dv, &id_v), rel_dev(&aq, &fd_q), rel_dev(&av, &fd_v), rel_dev(&dg, &g_q)];
         for (k, d) in devs.iter().enumerate() {
             assert!(*d < FD_RTOL, "n={n} seed={seed}: quantity {k} off by {d:e}");
             worst[k] = worst[k].max(*d);

@@ -91,11 +91,12 @@ impl Derivatives {
         let d = Derivatives { dtau_dq, dtau_dqd, dqdd_dq, dqdd_dqd, minv };
         for (name, m, flags) in d.named() {
             if let Some(m) = m {
-                let inputs: Vec<(&str, &[f64])> = [("--q", Some(s.q)), ("--qd", s.qd), ("--qdd", s.qdd), ("--tau", s.tau)]
-                    .into_iter()
-                    .filter(|(f, _)| flags.contains(f))
-                    .filter_map(|(f, v)| v.map(|v| (f, v)))
-                    .collect();
+                let inputs: Vec<(&str, &[f64])> =
+                    [("--q", Some(s.q)), ("--qd", s.qd), ("--qdd", s.qdd), ("--tau", s.tau)]
+                        .into_iter()
+                        .filter(|(f, _)| flags.contains(f))
+                        .filter_map(|(f, v)| v.map(|v| (f, v)))
+                        .collect();
                 finite(robot, name, robot.dof(), m.iter().flatten(), &inputs)?;
             }
         }
@@ -195,7 +196,17 @@ pub fn compute(robot: &Robot, s: &State) -> anyhow::Result<Dynamics> {
         finite(robot, "the forward dynamics q̈", 1, v.iter(), &inputs(&["--q", "--qd", "--tau"]))?;
     }
     let derivatives = if s.derivatives { Some(Derivatives::compute(robot, s, qd, singular.is_some())?) } else { None };
-    Ok(Dynamics { dof: n, joints: robot.joint_names(), gim, coriolis, gravity, inverse, forward, derivatives, singular })
+    Ok(Dynamics {
+        dof: n,
+        joints: robot.joint_names(),
+        gim,
+        coriolis,
+        gravity,
+        inverse,
+        forward,
+        derivatives,
+        singular,
+    })
 }
 
 /// Refuse a result with a NaN or an infinity: the inputs (or the model's numbers) are so large

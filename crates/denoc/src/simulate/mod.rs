@@ -44,8 +44,8 @@ pub use controller::{
     gim_diagonal, mean_gim_diagonal, ComputedTorque, Controller, GravityCompensatedPd, JointState, Pd, PdGains, Pid,
     PidGains, ZeroTorque,
 };
-pub use linearize::linearize;
 pub use integrator::{integrate, IntegrationStats, Method, OdeSystem, Step, Tolerances, MAX_RK4_STEPS};
+pub use linearize::linearize;
 pub use metrics::{
     coupling_share, energy_drift, torque_parts, tracking, Energy, EnergyDrift, EnergyMeter, TorqueParts,
     TrackingMetrics,

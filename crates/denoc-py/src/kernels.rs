@@ -153,7 +153,7 @@ impl Robot {
     /// composite-body recursion: shape ``(n, n)``, both triangles; for ``q`` of shape
     /// ``(N, n)``, ``(N, n, n)``. Units kg·m² (revolute), kg (prismatic).
     #[pyo3(text_signature = "(self, q)")]
-    fn gim<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    pub(crate) fn gim<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         self.call(py, Kernel::Gim, &[Some(q)])
     }
 

@@ -6,6 +6,7 @@
 
 mod analysis;
 mod arrays;
+mod derivatives;
 mod design;
 mod design_args;
 mod design_text;

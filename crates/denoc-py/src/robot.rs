@@ -32,6 +32,8 @@ pub struct Robot {
     pub set: Vec<(String, f64)>,
     /// The buffers of the one-state kernels, allocated once.
     pub ws: Mutex<Workspace>,
+    /// The buffers of the derivatives, allocated on their first use.
+    pub derivative_ws: Mutex<Option<denoc::dynamics::DerivativeWorkspace>>,
 }
 
 impl Robot {
@@ -55,7 +57,7 @@ impl Robot {
         set: Vec<(String, f64)>,
     ) -> Robot {
         let ws = Mutex::new(Workspace::new(&robot));
-        Robot { robot, spec, symbolic, urdf: None, set, ws }
+        Robot { robot, spec, symbolic, urdf: None, set, ws, derivative_ws: Mutex::new(None) }
     }
 
     /// The symbolic model of this arm for the exact analysis: the TOML model's own symbols,

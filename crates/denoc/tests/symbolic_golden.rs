@@ -68,11 +68,8 @@ fn terms(expr: &str) -> Vec<String> {
             _ => {}
         }
         // a binary + or - surrounded by spaces at depth 0 starts a new term
-        let binary = depth == 0
-            && (ch == '+' || ch == '-')
-            && i > 0
-            && chars[i - 1] == ' '
-            && chars.get(i + 1) == Some(&' ');
+        let binary =
+            depth == 0 && (ch == '+' || ch == '-') && i > 0 && chars[i - 1] == ' ' && chars.get(i + 1) == Some(&' ');
         if binary {
             let t = current.trim().to_string();
             if !t.is_empty() {

@@ -12,13 +12,16 @@
 
 use super::atom::{Atom, AtomNames};
 use super::coefficient::{Coefficient, Rational};
-use super::poly::{Monomial, Poly};
+use super::poly::{Monomial, Poly, TermCollector};
 use super::print::{power, sum_of_products, Item, Style};
 use crate::Scalar;
 use std::collections::{BTreeMap, HashMap};
 
 /// A Fourier series with numeric coefficients.
 type Series = Vec<(Harmonic, Coefficient)>;
+
+/// A term's trigonometric part: `(joint, power of C, power of S)` per joint.
+type TrigPart = Vec<(usize, u32, u32)>;
 
 /// Cosine or sine.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -192,12 +195,19 @@ impl Poly {
     pub fn fourier(&self) -> Fourier {
         // expansions of single-joint factors and of whole trigonometric parts, memoized:
         // many terms share their trigonometric part and differ in the parameters
+        // expansions of single-joint factors and of whole trigonometric parts memoized (many
+        // terms share their trigonometric part and differ in the parameters), the harmonics
+        // interned: a part's series refers to them by index
         let mut singles: HashMap<(usize, u32, u32), Series> = HashMap::new();
-        let mut parts: HashMap<Vec<(usize, u32, u32)>, Series> = HashMap::new();
-        let mut acc: HashMap<Harmonic, Vec<(Monomial, Coefficient)>> = HashMap::new();
+        let mut harmonics: Vec<Harmonic> = Vec::new();
+        let mut index: HashMap<Harmonic, usize> = HashMap::new();
+        let mut parts: HashMap<TrigPart, Vec<(usize, Coefficient)>> = HashMap::new();
+        let mut acc: Vec<TermCollector> = Vec::new();
+        let mut trig: TrigPart = Vec::new();
+        let mut rest: Vec<(Atom, u32)> = Vec::new();
         for t in self.terms() {
-            let mut rest: Vec<(Atom, u32)> = Vec::new();
-            let mut trig: Vec<(usize, u32, u32)> = Vec::new();
+            rest.clear();
+            trig.clear();
             for (a, e) in t.factors() {
                 match a {
                     Atom::Cos(j) => trig.push((j, e, 0)),
@@ -208,22 +218,36 @@ impl Poly {
                     _ => rest.push((a, e)),
                 }
             }
-            let series = parts.entry(trig).or_insert_with_key(|trig| {
+            if !parts.contains_key(&trig) {
                 let mut series = vec![(Harmonic::constant(), Coefficient::ONE)];
-                for &(j, a, b) in trig {
+                for &(j, a, b) in &trig {
                     let single = singles.entry((j, a, b)).or_insert_with(|| single_joint(j, a, b));
                     series = multiply_series(&series, single);
                 }
-                series
-            });
+                let indexed = series
+                    .into_iter()
+                    .map(|(h, r)| {
+                        let k = *index.entry(h).or_insert_with_key(|h| {
+                            harmonics.push(h.clone());
+                            acc.push(TermCollector::default());
+                            harmonics.len() - 1
+                        });
+                        (k, r)
+                    })
+                    .collect();
+                parts.insert(trig.clone(), indexed);
+            }
             let rest_mono = Monomial::new(&rest);
-            for (h, r) in series.iter() {
-                let coef = t.coefficient().mul(r);
-                acc.entry(h.clone()).or_default().push((rest_mono.clone(), coef));
+            for &(k, ref r) in &parts[&trig] {
+                acc[k].push(&rest_mono, t.coefficient().mul(r));
             }
         }
-        let terms =
-            acc.into_iter().map(|(h, parts)| (h, Poly::sum_of_terms(parts))).filter(|(_, p)| !p.is_zero()).collect();
+        let terms = harmonics
+            .into_iter()
+            .zip(acc)
+            .map(|(h, collected)| (h, collected.finish()))
+            .filter(|(_, p)| !p.is_zero())
+            .collect();
         Fourier { terms }
     }
 }

@@ -180,6 +180,25 @@ impl Builder {
     }
 }
 
+/// Collects `(monomial, coefficient)` terms without a copy of each monomial, then sums them
+/// like [`Poly::sum_of_terms`] (same order of the additions, so the same result also for
+/// inexact coefficients). The monomials must hold no `S_i²` (the multiple-angle form's
+/// parameter monomials hold no `S_i` at all).
+#[derive(Default)]
+pub(crate) struct TermCollector(Option<Builder>);
+
+impl TermCollector {
+    /// Append `coef · mono`.
+    pub(crate) fn push(&mut self, mono: &Monomial, coef: Coefficient) {
+        debug_assert!(mono.factors.iter().all(|&f| exponent_of(f) < 2 || !is_sin(code_of(f))));
+        self.0.get_or_insert_with(|| Builder::with_capacity(0, 0)).push(&mono.factors, coef);
+    }
+    /// The sum of the terms pushed.
+    pub(crate) fn finish(self) -> Poly {
+        self.0.map(Builder::finish).unwrap_or_default()
+    }
+}
+
 impl Poly {
     fn from_terms(t: Terms) -> Poly {
         if t.terms.is_empty() {

@@ -127,19 +127,34 @@ struct Simplified {
 
 /// The greatest common monomial of the terms of `p` (parameters only).
 fn common_monomial(p: &Poly) -> Vec<(Atom, u32)> {
-    let mut common: Option<BTreeMap<Atom, u32>> = None;
-    for t in p.terms() {
-        let here: BTreeMap<Atom, u32> = t.factors().collect();
-        common = Some(match common {
-            None => here,
-            Some(c) => c.into_iter().filter_map(|(a, e)| here.get(&a).map(|&f| (a, e.min(f)))).collect(),
+    let mut terms = p.terms();
+    let Some(first) = terms.next() else { return Vec::new() };
+    // the factors of a monomial are sorted by atom: intersect the sorted lists in place
+    let mut common: Vec<(Atom, u32)> = first.factors().collect();
+    for t in terms {
+        if common.is_empty() {
+            break;
+        }
+        let mut here = t.factors().peekable();
+        common.retain_mut(|(a, e)| {
+            while here.next_if(|(b, _)| b < a).is_some() {}
+            match here.peek() {
+                Some(&(b, f)) if b == *a => {
+                    *e = (*e).min(f);
+                    true
+                }
+                _ => false,
+            }
         });
     }
-    common.unwrap_or_default().into_iter().collect()
+    common
 }
 
 /// `p / mono` (every term divisible).
 fn divide_monomial(p: &Poly, mono: &[(Atom, u32)]) -> Poly {
+    if mono.is_empty() {
+        return p.clone();
+    }
     let divisor: BTreeMap<Atom, u32> = mono.iter().copied().collect();
     Poly::sum_of_terms(p.terms().map(|t| {
         let factors: Vec<(Atom, u32)> =
@@ -315,50 +330,69 @@ fn elimination(p: &Poly, assume: &Assumptions) -> Option<(Atom, Poly)> {
     None
 }
 
+/// One pending equation with its simplification and, for a one-alternative equation, the
+/// elimination it allows: computed once, recomputed only when a substitution changes it.
+struct Pending {
+    poly: Poly,
+    simplified: Option<Simplified>,
+    elimination: Option<(Atom, Poly)>,
+}
+
+impl Pending {
+    fn new(poly: Poly, assume: &Assumptions, names: &AtomNames) -> Pending {
+        let simplified = simplify(&poly, assume, names);
+        let elimination = simplified
+            .as_ref()
+            .filter(|s| s.alternatives.len() == 1)
+            .and_then(|s| elimination(&s.alternatives[0], assume));
+        Pending { poly, simplified, elimination }
+    }
+}
+
 /// Solve the system `P_k = 0` into simplified conditions (see the module documentation).
+///
+/// Each equation is simplified once and again only when an elimination substitutes into
+/// it (the simplification is a function of the polynomial alone).
 pub(super) fn solve(equations: Vec<Poly>, assume: &Assumptions, names: &AtomNames) -> Conditions {
-    let mut pending: Vec<Poly> = equations.into_iter().filter(|p| !p.is_zero()).collect();
+    let mut pending: Vec<Pending> =
+        equations.into_iter().filter(|p| !p.is_zero()).map(|p| Pending::new(p, assume, names)).collect();
     let mut assumed: BTreeSet<Atom> = BTreeSet::new();
     let mut final_polys: Vec<Vec<Poly>> = Vec::new();
     let mut impossible = None;
     let mut zero_atoms: Vec<Atom> = Vec::new();
     loop {
-        let simplified: Vec<Option<Simplified>> = pending.iter().map(|p| simplify(p, assume, names)).collect();
-        if let Some(s) = simplified.iter().flatten().find(|s| s.alternatives.is_empty()) {
+        if let Some(s) = pending.iter().filter_map(|e| e.simplified.as_ref()).find(|s| s.alternatives.is_empty()) {
             impossible = s.reason.clone();
             assumed.extend(s.dropped.iter().copied());
             break;
         }
         // a lone-atom unit first, then a linear unit
-        let units: Vec<(usize, Atom, Poly)> = simplified
-            .iter()
-            .enumerate()
-            .filter_map(|(k, s)| s.as_ref().map(|s| (k, s)))
-            .filter(|(_, s)| s.alternatives.len() == 1)
-            .filter_map(|(k, s)| elimination(&s.alternatives[0], assume).map(|(a, v)| (k, a, v)))
-            .collect();
-        let pick = units.iter().find(|(_, _, v)| v.is_zero()).or_else(|| units.first()).cloned();
+        let units = || pending.iter().enumerate().filter_map(|(k, e)| e.elimination.as_ref().map(|(a, v)| (k, *a, v)));
+        let pick = units().find(|(_, _, v)| v.is_zero()).or_else(|| units().next()).map(|(k, a, v)| (k, a, v.clone()));
         let Some((k, atom, value)) = pick else {
-            for s in simplified.into_iter().flatten() {
+            for s in pending.into_iter().filter_map(|e| e.simplified) {
                 assumed.extend(s.dropped);
                 final_polys.push(s.alternatives);
             }
             break;
         };
-        let s = simplified[k].as_ref().map(|s| (s.dropped.clone(), s.alternatives.clone()));
-        if let Some((dropped, alternatives)) = s {
-            assumed.extend(dropped);
-            final_polys.push(alternatives);
+        let unit = pending.remove(k);
+        if let Some(s) = unit.simplified {
+            assumed.extend(s.dropped);
+            final_polys.push(s.alternatives);
         }
         if value.is_zero() {
             zero_atoms.push(atom);
         }
         pending = pending
-            .iter()
-            .enumerate()
-            .filter(|&(j, _)| j != k)
-            .map(|(_, p)| p.substitute(atom, &value))
-            .filter(|p| !p.is_zero())
+            .into_iter()
+            .filter_map(|e| {
+                if e.poly.degree(atom) == 0 {
+                    return Some(e);
+                }
+                let p = e.poly.substitute(atom, &value);
+                (!p.is_zero()).then(|| Pending::new(p, assume, names))
+            })
             .collect();
     }
     // later lone-atom eliminations also simplify earlier clauses

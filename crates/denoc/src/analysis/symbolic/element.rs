@@ -8,7 +8,39 @@ use crate::dynamics::{self, Workspace};
 use crate::model::SymbolicModel;
 use crate::symbolic::{Atom, Coefficient, Fourier, Harmonic, Monomial, Poly};
 use crate::{Error, Result, Robot};
+use rayon::prelude::*;
 use std::collections::{BTreeMap, BTreeSet};
+use std::time::{Duration, Instant};
+
+/// Wall time of the phases of [`analyze_symbolic`], accumulated (summed over the worker
+/// threads for the phases of the elements, which run in parallel).
+#[derive(Default)]
+struct Clock {
+    phases: Vec<(&'static str, Duration)>,
+}
+
+impl Clock {
+    /// Run `f`, adding its wall time to `phase`.
+    fn time<T>(&mut self, phase: &'static str, f: impl FnOnce() -> T) -> T {
+        let start = Instant::now();
+        let out = f();
+        let spent = start.elapsed();
+        match self.phases.iter_mut().find(|(p, _)| *p == phase) {
+            Some((_, d)) => *d += spent,
+            None => self.phases.push((phase, spent)),
+        }
+        out
+    }
+    /// Add another clock's phases (a worker thread's) to this one's.
+    fn merge(&mut self, other: Clock) {
+        for (phase, spent) in other.phases {
+            match self.phases.iter_mut().find(|(p, _)| *p == phase) {
+                Some((_, d)) => *d += spent,
+                None => self.phases.push((phase, spent)),
+            }
+        }
+    }
+}
 
 /// The coefficients of the basis functions (harmonic × power of prismatic displacements) of
 /// `p`: the mean first (zero if absent), then the varying ones.
@@ -94,32 +126,38 @@ pub fn analyze_symbolic(model: &SymbolicModel, options: &SymbolicOptions) -> Res
         s.into_iter().collect()
     };
 
+    let mut clock = Clock::default();
     let atoms = model.joint_atoms();
     let mut ws = Workspace::new(robot);
-    let gim = dynamics::gim_from_positions(robot, &mut ws, &atoms)?;
-    let polys: Vec<Vec<Poly>> = (0..n).map(|r| (0..=r).map(|c| gim.at(r, c).clone()).collect()).collect();
-    let gravity_polys: Vec<Poly> = dynamics::gravity_from_positions(robot, &mut ws, &atoms)?.to_vec();
+    let polys: Vec<Vec<Poly>> = clock.time("kernel: GIM", || -> Result<_> {
+        let gim = dynamics::gim_from_positions(robot, &mut ws, &atoms)?;
+        Ok((0..n).map(|r| (0..=r).map(|c| gim.at(r, c).clone()).collect()).collect())
+    })?;
+    let gravity_polys: Vec<Poly> = clock
+        .time("kernel: gravity", || dynamics::gravity_from_positions(robot, &mut ws, &atoms).map(|g| g.to_vec()))?;
     // the axes' directions depend only on the placements' rotations, which are numbers in a
     // symbolic model (DH α and θ are numbers): the symbols may take any value for the test
     let numeric = robot.map(|p: &Poly| p.constant().map_or(1.0, |c| c.to_f64()));
     let parallel: Vec<([usize; 2], f64)> =
         parallel_axes(&numeric)?.iter().map(|p| ([p.joints[0] + 1, p.joints[1] + 1], p.sign)).collect();
 
-    let mut elements = Vec::with_capacity(n * (n + 1) / 2);
-    let mut all_varying = Vec::new();
-    let mut all_means = Vec::new();
-    for (r, row) in polys.iter().enumerate() {
-        for (c, p) in row.iter().enumerate() {
+    // the elements are independent: analysed in parallel (rayon), collected in order
+    let cells: Vec<(usize, usize, &Poly)> =
+        polys.iter().enumerate().flat_map(|(r, row)| row.iter().enumerate().map(move |(c, p)| (r, c, p))).collect();
+    let analysed: Vec<(SymbolicElement, Vec<Poly>, Clock)> = cells
+        .into_par_iter()
+        .map(|(r, c, p)| {
+            let mut clock = Clock::default();
             let (class, depends_on) = classify(p);
-            let fourier = p.fourier();
-            let (mean, varying) = basis_coefficients(&fourier);
-            all_varying.extend(varying.iter().cloned());
-            let constant = solve(varying.clone(), &assume, names);
+            let fourier = clock.time("multiple-angle form", || p.fourier());
+            let (mean, varying) = clock.time("basis coefficients", || basis_coefficients(&fourier));
+            let constant = clock.time("conditions: elements", || solve(varying.clone(), &assume, names));
             let mut notes = Vec::new();
             let is_parallel = parallel.iter().find(|(pair, _)| *pair == [c + 1, r + 1]);
             let zero = (r != c).then(|| {
-                all_means.push(mean.clone());
-                let mut z = solve(varying.iter().cloned().chain([mean.clone()]).collect(), &assume, names);
+                let mut z = clock.time("conditions: elements", || {
+                    solve(varying.iter().cloned().chain([mean.clone()]).collect(), &assume, names)
+                });
                 if let Some((_, sign)) = is_parallel {
                     let why = format!(
                         "joints {} and {} have {} axes: the mean of i{}{} is {}the composite inertia of {} about axis {}",
@@ -143,25 +181,38 @@ pub fn analyze_symbolic(model: &SymbolicModel, options: &SymbolicOptions) -> Res
                         .to_string(),
                 );
             }
-            elements.push(SymbolicElement {
+            let element = SymbolicElement {
                 row: r + 1,
                 col: c + 1,
                 class,
                 depends_on,
-                expression: p.to_grouped_text(names, &inertial),
-                latex: p.to_grouped_latex(names, &inertial),
-                fourier_text: fourier.to_text(names),
+                expression: clock.time("printing", || p.to_grouped_text(names, &inertial)),
+                latex: clock.time("printing", || p.to_grouped_latex(names, &inertial)),
+                fourier_text: clock.time("printing", || fourier.to_text(names)),
                 poly: p.clone(),
                 fourier,
                 mean,
                 constant,
                 zero,
                 notes,
-            });
+            };
+            (element, varying, clock)
+        })
+        .collect();
+    let mut elements = Vec::with_capacity(n * (n + 1) / 2);
+    let mut all_varying = Vec::new();
+    let mut all_means = Vec::new();
+    for (element, varying, element_clock) in analysed {
+        all_varying.extend(varying);
+        if element.row != element.col {
+            all_means.push(element.mean.clone());
         }
+        clock.merge(element_clock);
+        elements.push(element);
     }
-    let gim_constant = solve(all_varying.clone(), &assume, names);
-    let mut gim_constant_diagonal = solve(all_varying.into_iter().chain(all_means).collect(), &assume, names);
+    let gim_constant = clock.time("conditions: whole GIM", || solve(all_varying.clone(), &assume, names));
+    let mut gim_constant_diagonal = clock
+        .time("conditions: whole GIM", || solve(all_varying.into_iter().chain(all_means).collect(), &assume, names));
     if let Some(([c, r], _)) = parallel.first() {
         gim_constant_diagonal.impossible.get_or_insert(format!(
             "joints {c} and {r} have parallel axes: i{r}{c} has the composite inertia about axis {r} as its mean"
@@ -172,7 +223,7 @@ pub fn analyze_symbolic(model: &SymbolicModel, options: &SymbolicOptions) -> Res
     let mut gravity_equations = Vec::new();
     for (k, p) in gravity_polys.iter().enumerate() {
         let (class, depends_on) = classify(p);
-        let (mean, varying) = basis_coefficients(&p.fourier());
+        let (mean, varying) = clock.time("gravity: multiple-angle form", || basis_coefficients(&p.fourier()));
         gravity_equations.push(mean);
         gravity_equations.extend(varying);
         gravity.push(SymbolicGravity {
@@ -180,11 +231,11 @@ pub fn analyze_symbolic(model: &SymbolicModel, options: &SymbolicOptions) -> Res
             class,
             depends_on,
             poly: p.clone(),
-            expression: p.to_grouped_text(names, &inertial),
-            latex: p.to_grouped_latex(names, &inertial),
+            expression: clock.time("printing", || p.to_grouped_text(names, &inertial)),
+            latex: clock.time("printing", || p.to_grouped_latex(names, &inertial)),
         });
     }
-    let gravity_conditions = solve(gravity_equations, &assume, names);
+    let gravity_conditions = clock.time("conditions: gravity", || solve(gravity_equations, &assume, names));
 
     let coriolis_vanishes = elements.iter().all(|e| e.class != ElementClass::Varying);
     let gravity_vanishes = gravity.iter().all(|g| g.class == ElementClass::Zero);
@@ -225,6 +276,7 @@ pub fn analyze_symbolic(model: &SymbolicModel, options: &SymbolicOptions) -> Res
         gim_constant_diagonal,
         parallel_axes: parallel.iter().map(|(p, _)| *p).collect(),
         notes,
+        timings: clock.phases,
     })
 }
 

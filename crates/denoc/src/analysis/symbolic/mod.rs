@@ -155,6 +155,10 @@ pub struct SymbolicAnalysis {
     pub parallel_axes: Vec<[usize; 2]>,
     /// Statements about the result a reader should know.
     pub notes: Vec<String>,
+    /// Wall time of each phase of the analysis (the kernels, the multiple-angle forms, the
+    /// conditions, the printed forms), in the order first met: a profile, not part of the
+    /// result (not serialized).
+    pub timings: Vec<(&'static str, std::time::Duration)>,
 }
 
 impl SymbolicAnalysis {

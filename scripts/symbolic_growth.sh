@@ -35,7 +35,7 @@ run() {
         if grep -q "bytes is more than the limit" "$err"; then
             echo "refused: $(grep -o '[0-9]* bytes is more' "$err" | awk '{printf "estimate %.0f MB", $1/1048576}')"
         elif grep -q "more than the limit" "$err"; then
-            echo "refused: $(grep -o '[^:]*: [0-9]* [a-z]* is more than the limit of [0-9]* [a-z]*' "$err" | head -1)"
+            echo "refused: $(grep -o '[0-9]* [a-z ]* is more than the limit of [0-9]* [a-z ]*[a-z]' "$err" | head -1)"
         elif grep -q "memory allocation of" "$err"; then
             echo "> ${mem_mb} MB (allocation failed)"
         else

@@ -78,8 +78,11 @@ fn items(p: &Poly, names: &AtomNames, style: Style) -> Vec<Item> {
 fn grouped(p: &Poly, names: &AtomNames, outer: &[Atom], style: Style) -> String {
     // outer monomial → inner terms
     let mut groups: BTreeMap<Vec<(Atom, u32)>, Vec<Item>> = BTreeMap::new();
+    let mut sorted = outer.to_vec();
+    sorted.sort_unstable();
+    let is_outer = |a: &Atom| sorted.binary_search(a).is_ok();
     for t in p.terms() {
-        let (out_f, in_f): (Vec<_>, Vec<_>) = t.factors().partition(|(a, _)| outer.contains(a));
+        let (out_f, in_f): (Vec<_>, Vec<_>) = t.factors().partition(|(a, _)| is_outer(a));
         let inner = in_f.iter().map(|&(a, e)| power(names, a, e, style)).collect();
         groups.entry(out_f).or_default().push((*t.coefficient(), inner));
     }

@@ -155,9 +155,14 @@ pub fn analyze_symbolic(model: &SymbolicModel, options: &SymbolicOptions) -> Res
             let mut notes = Vec::new();
             let is_parallel = parallel.iter().find(|(pair, _)| *pair == [c + 1, r + 1]);
             let zero = (r != c).then(|| {
-                let mut z = clock.time("conditions: elements", || {
-                    solve(varying.iter().cloned().chain([mean.clone()]).collect(), &assume, names)
-                });
+                // a zero mean adds no equation (the solver drops zero polynomials first)
+                let mut z = if mean.is_zero() {
+                    constant.clone()
+                } else {
+                    clock.time("conditions: elements", || {
+                        solve(varying.iter().cloned().chain([mean.clone()]).collect(), &assume, names)
+                    })
+                };
                 if let Some((_, sign)) = is_parallel {
                     let why = format!(
                         "joints {} and {} have {} axes: the mean of i{}{} is {}the composite inertia of {} about axis {}",

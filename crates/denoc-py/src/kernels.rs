@@ -14,8 +14,9 @@ use numpy::{PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use std::sync::Mutex;
 
-/// Below this many states a batch runs on the calling thread (threads would cost more).
-const PARALLEL_STATES: usize = 128;
+/// Below this many states a batch runs on the calling thread: waking the pool's threads costs
+/// some 40 µs (measured: 128 UR5 GIMs took 558 ns a state on the pool, 236 on one thread).
+const PARALLEL_STATES: usize = 512;
 
 /// The thread pool of this process's batches.
 ///

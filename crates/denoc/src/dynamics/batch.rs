@@ -177,8 +177,8 @@ pub fn batch_with(robot: &Robot, ws: &mut Workspace, kernel: Kernel, inputs: &[&
 /// scheduling (a few microseconds), few enough to spread a batch over the cores.
 const CHUNK_STATES: usize = 64;
 
-/// Run `kernel` on every state of a batch on all cores (rayon's pool): one [`Workspace`] per
-/// chunk of 64 states, no allocation per state.
+/// Run `kernel` on every state of a batch on all cores (rayon's pool), in chunks of 64 states:
+/// one [`Workspace`] per rayon job (at most one per chunk), no allocation per state.
 ///
 /// # Errors
 /// As [`batch_with`]; with several failing states, the error is the first of them.
@@ -203,10 +203,12 @@ pub fn batch(robot: &Robot, kernel: Kernel, inputs: &[&[f64]], out: &mut [f64]) 
     let failures: Vec<Error> = out
         .par_chunks_mut(CHUNK_STATES * width)
         .enumerate()
-        .filter_map(|(c, chunk)| {
-            let mut ws = Workspace::new(robot);
-            run_rows(robot, &mut ws, kernel, inputs, c * CHUNK_STATES, chunk).err()
-        })
+        // one workspace per rayon job (a job runs many chunks), not per chunk
+        .map_init(
+            || Workspace::new(robot),
+            |ws, (c, chunk)| run_rows(robot, ws, kernel, inputs, c * CHUNK_STATES, chunk).err(),
+        )
+        .flatten()
         .collect();
     let first = failures.into_iter().min_by_key(|e| match e {
         Error::InState { state, .. } => *state,

@@ -140,9 +140,12 @@ def test_class_members_match(cls):
 
 
 def test_the_stub_is_seen_by_the_package():
-    # PEP 561: py.typed marks the package; the stub sits next to the extension module
+    # PEP 561: py.typed marks the package; the stub sits next to the extension module, in
+    # the sources and in the package that is imported (an installed wheel or a develop build)
     assert (PACKAGE / "py.typed").exists()
-    assert pathlib.Path(native.__file__).parent == STUB.parent
+    installed = pathlib.Path(native.__file__).parent
+    assert (installed / "py.typed").exists()
+    assert (installed / "_denoc.pyi").read_text(encoding="utf-8") == STUB.read_text(encoding="utf-8")
     assert not (PACKAGE / "__init__.pyi").exists(), "__init__.py's imports are read directly"
 
 

@@ -2,13 +2,15 @@
 //! (inverse dynamics, finite differences of the GIM, Christoffel symmetry) on seeded random
 //! chains, and against Pinocchio 4.1.0 fixtures.
 
+mod pinocchio_data;
 use denoc::dynamics::{self, JointMatrix, Workspace};
 use denoc::model::{self, samples::random_chain, Inertial, JointSpec, LinkSpec, RobotSpec};
 use denoc::spatial::{JointKind, Mat3, Sym3, TwistPropagation, Vec3};
 use denoc::Robot;
+use pinocchio_data::{numbers, pinocchio_dir, rel_dev, PINOCCHIO_RTOL};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Agreement of two analytic routes, relative to max(1, largest entry).
 const EXACT_RTOL: f64 = 1e-10;
@@ -17,8 +19,6 @@ const FD_RTOL: f64 = 1e-6;
 const FD_STEP: f64 = 1e-6;
 /// forward(inverse(q̈)) = q̈ and forward routes against each other.
 const FORWARD_RTOL: f64 = 1e-9;
-/// Agreement with Pinocchio's numbers, relative to max(1, largest entry).
-const PINOCCHIO_RTOL: f64 = 1e-9;
 
 const SEEDS: [u64; 4] = [1, 7, 42, 2024];
 /// Share of prismatic joints in the random chains.
@@ -35,17 +35,6 @@ fn chains() -> impl Iterator<Item = (usize, u64, Robot)> {
 
 fn random_vector(rng: &mut ChaCha8Rng, n: usize, scale: f64) -> Vec<f64> {
     (0..n).map(|_| rng.gen_range(-scale..scale)).collect()
-}
-
-fn max_abs(v: &[f64]) -> f64 {
-    v.iter().fold(0.0, |a, x| a.max(x.abs()))
-}
-
-/// max |a − b| / max(1, max |a|, max |b|).
-fn rel_dev(a: &[f64], b: &[f64]) -> f64 {
-    assert_eq!(a.len(), b.len());
-    let scale = 1f64.max(max_abs(a)).max(max_abs(b));
-    a.iter().zip(b).fold(0.0_f64, |m, (x, y)| m.max((x - y).abs())) / scale
 }
 
 fn mat_vec(m: &JointMatrix, x: &[f64]) -> Vec<f64> {
@@ -257,10 +246,6 @@ fn forward_dynamics_rejects_bad_arguments() {
 
 // ---------------------------------------------------------------- Pinocchio fixtures
 
-fn pinocchio_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/pinocchio")
-}
-
 /// Every fixture file, sorted by name.
 fn fixtures() -> Vec<(String, serde_json::Value)> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(pinocchio_dir())
@@ -277,13 +262,6 @@ fn fixtures() -> Vec<(String, serde_json::Value)> {
             (p.file_stem().unwrap().to_string_lossy().into_owned(), serde_json::from_str(&text).unwrap())
         })
         .collect()
-}
-
-fn numbers(v: &serde_json::Value) -> Vec<f64> {
-    match v {
-        serde_json::Value::Array(a) => a.iter().flat_map(numbers).collect(),
-        x => vec![x.as_f64().unwrap()],
-    }
 }
 
 fn vec3(v: &serde_json::Value) -> Vec3 {

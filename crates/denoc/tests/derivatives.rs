@@ -2,38 +2,23 @@
 //! (fixtures under tests/data/pinocchio/derivatives) and against central finite differences
 //! on seeded random chains mixing revolute and prismatic joints.
 
+mod pinocchio_data;
 use denoc::dynamics::{self, DerivativeWorkspace, JointMatrix, Workspace};
 use denoc::model::{self, samples::random_chain, LoadOptions};
 use denoc::Robot;
+use pinocchio_data::{numbers, pinocchio_dir, rel_dev, PINOCCHIO_RTOL};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde_json::Value;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-/// Agreement with Pinocchio's numbers, relative to max(1, largest entry).
-const PINOCCHIO_RTOL: f64 = 1e-9;
 /// Central finite differences with step `FD_STEP`, relative to max(1, largest entry).
 const FD_RTOL: f64 = 1e-6;
 const FD_STEP: f64 = 1e-6;
 const SEEDS: [u64; 4] = [1, 7, 42, 2024];
 const PRISMATIC_SHARE: f64 = 0.4;
 
-fn max_abs(v: &[f64]) -> f64 {
-    v.iter().fold(0.0, |a, x| a.max(x.abs()))
-}
-
-/// max |a − b| / max(1, max |a|, max |b|) (as in coriolis_forward.rs).
-fn rel_dev(a: &[f64], b: &[f64]) -> f64 {
-    assert_eq!(a.len(), b.len());
-    let scale = 1f64.max(max_abs(a)).max(max_abs(b));
-    a.iter().zip(b).fold(0.0_f64, |m, (x, y)| m.max((x - y).abs())) / scale
-}
-
 // ---------------------------------------------------------------- Pinocchio fixtures
-
-fn pinocchio_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/pinocchio")
-}
 
 /// (robot name, URDF path) for every line of robots.txt.
 fn fixture_robots() -> Vec<(String, PathBuf)> {
@@ -46,13 +31,6 @@ fn fixture_robots() -> Vec<(String, PathBuf)> {
         .collect();
     assert_eq!(robots.len(), 11, "robots.txt lists the 11 fixture arms");
     robots
-}
-
-fn numbers(v: &Value) -> Vec<f64> {
-    match v {
-        Value::Array(a) => a.iter().flat_map(numbers).collect(),
-        x => vec![x.as_f64().unwrap()],
-    }
 }
 
 #[test]

@@ -210,7 +210,11 @@ pub fn analyze(
     analyze_inputs(py, robot, symbolic, set, max_memory, conditions, tip)
 }
 
-fn analyze_inputs(
+/// Run an analysis from its inputs: :func:`analyze` after reading its arguments, and the
+/// rebuilding of a pickled Analysis (see ``Analysis.__reduce__``).
+#[pyfunction(name = "_unpickle_analysis")]
+#[pyo3(signature = (robot, symbolic, set, max_memory, conditions, tip))]
+pub fn analyze_inputs(
     py: Python<'_>,
     robot: &Bound<'_, PyAny>,
     symbolic: bool,
@@ -224,21 +228,6 @@ fn analyze_inputs(
     let inner = run(py, arm, model, all_set, symbolic, limit, conditions)?;
     let inputs = Inputs { robot: robot.clone().unbind(), symbolic, set, max_memory, conditions, tip };
     Ok(Analysis { inner: Arc::new(inner), inputs })
-}
-
-/// Rebuild a pickled Analysis by running it again (see ``Analysis.__reduce__``).
-#[pyfunction]
-#[pyo3(signature = (robot, symbolic, set, max_memory, conditions, tip))]
-pub fn _unpickle_analysis(
-    py: Python<'_>,
-    robot: &Bound<'_, PyAny>,
-    symbolic: bool,
-    set: Vec<(String, f64)>,
-    max_memory: Option<u64>,
-    conditions: bool,
-    tip: Option<String>,
-) -> PyResult<Analysis> {
-    analyze_inputs(py, robot, symbolic, set, max_memory, conditions, tip)
 }
 
 fn json_to_py<'py>(py: Python<'py>, v: &serde_json::Value) -> PyResult<Bound<'py, PyAny>> {

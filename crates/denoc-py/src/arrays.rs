@@ -111,6 +111,23 @@ pub fn states<'py>(obj: &Bound<'py, PyAny>, what: &str, n: usize) -> PyResult<St
     Ok(States { data, rows })
 }
 
+/// One state `(n,)` of an optional joint-space argument (`None` when it is absent or
+/// `None`); a batch `(N, n)` is refused with an `InputError` naming the argument.
+pub fn one_state(obj: Option<&Bound<'_, PyAny>>, what: &str, n: usize) -> PyResult<Option<Vec<f64>>> {
+    let Some(obj) = obj.filter(|o| !o.is_none()) else { return Ok(None) };
+    let s = states(obj, what, n)?;
+    if let Some(rows) = s.rows {
+        let (expected, found) = (format!("({n},)"), format!("({rows}, {n})"));
+        return Err(errors::input(
+            what,
+            expected.clone(),
+            found.clone(),
+            format!("{what}: expected one state, shape {expected} (one value per joint); found {found}"),
+        ));
+    }
+    Ok(Some(s.slice().to_vec()))
+}
+
 /// Read an optional argument (`None` = zeros, shaped like `like`).
 pub fn optional_states<'py>(
     obj: Option<&Bound<'py, PyAny>>,

@@ -4,7 +4,7 @@
 //! `simulate::linearize` compute them (forward-mode dual numbers through the DeNOC kernels).
 
 use crate::arrays;
-use crate::errors::{self, IntoPy};
+use crate::errors::IntoPy;
 use crate::robot::Robot;
 use denoc::dynamics::{self, DerivativeWorkspace, JointMatrix};
 use numpy::PyArray2;
@@ -12,20 +12,9 @@ use pyo3::prelude::*;
 
 type Matrix<'py> = Bound<'py, PyArray2<f64>>;
 
-/// One state `(n,)` of a joint-space argument (`None`: zeros); a batch is refused.
+/// One state `(n,)` of a joint-space argument (`None`: zeros).
 fn one_state(obj: Option<&Bound<'_, PyAny>>, what: &str, n: usize) -> PyResult<Vec<f64>> {
-    let Some(obj) = obj.filter(|o| !o.is_none()) else { return Ok(vec![0.0; n]) };
-    let s = arrays::states(obj, what, n)?;
-    if let Some(rows) = s.rows {
-        let (expected, found) = (format!("({n},)"), format!("({rows}, {n})"));
-        return Err(errors::input(
-            what,
-            expected.clone(),
-            found.clone(),
-            format!("{what}: the derivatives take one state, shape {expected}; found {found}"),
-        ));
-    }
-    Ok(s.slice().to_vec())
+    Ok(arrays::one_state(obj, what, n)?.unwrap_or_else(|| vec![0.0; n]))
 }
 
 fn matrix<'py>(py: Python<'py>, m: &JointMatrix) -> PyResult<Matrix<'py>> {

@@ -33,17 +33,6 @@ pub struct Design {
     json: String,
 }
 
-/// The arm argument: a `denoc.Robot`, or a model name or path for :func:`denoc.load`.
-pub(crate) fn robot_arg<'py>(py: Python<'py>, what: &str, v: &Bound<'py, PyAny>) -> PyResult<Bound<'py, Robot>> {
-    if let Ok(r) = v.cast::<Robot>() {
-        return Ok(r.clone());
-    }
-    match v.extract::<String>() {
-        Ok(model) => Bound::new(py, robot::load_model(&model, None, Vec::new())?),
-        Err(_) => Err(errors::option(what, &v.to_string(), "must be a denoc.Robot or a model name or path")),
-    }
-}
-
 /// Redesign the mass distribution of ``robot`` so that its generalized inertia matrix is
 /// constant (``target="constant"``), constant and diagonal (``"decoupled"``), and/or its
 /// gravity torques are zero (``"balanced"``), or a combination (``"constant,balanced"``,
@@ -114,7 +103,7 @@ pub fn simplify<'py>(
         samples,
         seed,
     };
-    let arm = robot_arg(py, "robot", robot)?;
+    let arm = robot::robot_arg(py, "robot", robot)?;
     let (target, options) = kwargs.options()?;
     let a = arm.get();
     let request = options.request(&a.robot, target).map_err(|e| errors::to_py(e.into()))?;

@@ -9,7 +9,6 @@ use crate::arrays::{self, States};
 use crate::errors::{self, IntoPy};
 use crate::robot::Robot;
 use denoc::dynamics::batch::{self, Kernel};
-use denoc::dynamics::{self, Workspace};
 use numpy::{PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use std::sync::Mutex;
@@ -76,7 +75,7 @@ impl Robot {
                 // the one-state kernel on the Robot's workspace, its result copied once, straight
                 // from the workspace into the new array
                 self.with_workspace(|ws| {
-                    let result = one_state(&self.robot, ws, kernel, inputs).map_err(errors::to_py)?;
+                    let result = kernel.compute(&self.robot, ws, inputs).map_err(errors::to_py)?;
                     Ok(if matrix {
                         arrays::matrix(py, n, n, result)?.into_any()
                     } else {
@@ -108,25 +107,6 @@ impl Robot {
             }
         }
     }
-}
-
-/// One state: the kernel's result in the workspace (row-major for a matrix), or the kernel's
-/// own error.
-fn one_state<'w>(
-    robot: &denoc::Robot,
-    ws: &'w mut Workspace,
-    kernel: Kernel,
-    x: &[&[f64]],
-) -> denoc::Result<&'w [f64]> {
-    Ok(match kernel {
-        Kernel::Gim => dynamics::gim(robot, ws, x[0])?.as_slice(),
-        Kernel::Inverse => dynamics::inverse_dynamics(robot, ws, x[0], x[1], x[2])?,
-        Kernel::Forward => dynamics::forward_dynamics(robot, ws, x[0], x[1], x[2])?,
-        Kernel::ForwardCholesky => dynamics::forward_dynamics_cholesky(robot, ws, x[0], x[1], x[2])?,
-        Kernel::Gravity => dynamics::gravity(robot, ws, x[0])?,
-        Kernel::Coriolis => dynamics::coriolis(robot, ws, x[0], x[1])?.as_slice(),
-        Kernel::NonlinearEffects => dynamics::nonlinear_effects(robot, ws, x[0], x[1])?,
-    })
 }
 
 /// A failing state of a batch: the exception of the kernel's error, with its `state`.

@@ -35,7 +35,7 @@ fn _denoc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<analysis::Analysis>()?;
     m.add_class::<analysis::Element>()?;
     m.add_function(wrap_pyfunction!(analysis::analyze, m)?)?;
-    m.add_function(wrap_pyfunction!(analysis::_unpickle_analysis, m)?)?;
+    m.add_function(wrap_pyfunction!(analysis::analyze_inputs, m)?)?;
     m.add_class::<design::Design>()?;
     m.add_function(wrap_pyfunction!(design::simplify, m)?)?;
     m.add_function(wrap_pyfunction!(design::_unpickle_design, m)?)?;

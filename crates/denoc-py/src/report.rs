@@ -1,8 +1,8 @@
 //! `denoc.report`: the library's HTML report of an arm ([`denoc::report::render`]), optionally
 //! compared with a second arm (e.g. a redesign), as `denoc report` writes it.
 
-use crate::design::robot_arg;
 use crate::errors;
+use crate::robot::robot_arg;
 use crate::robot::write_file;
 use denoc::report::{render, ReportOptions};
 use denoc::simulate::{setting, Bandwidth, ControllerKind};

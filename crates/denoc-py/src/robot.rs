@@ -15,8 +15,8 @@ use std::sync::Mutex;
 /// Make one with :func:`denoc.load` (a bundled name, a ``.urdf`` or ``.toml`` path) or
 /// :func:`denoc.loads` (the text of a model). A Robot is immutable. It pickles through the
 /// text it was read from (unpickled, it is the same arm bit for bit), or, for an arm denoc
-/// built (a redesign), through its TOML form (equal to about 1e-12 relative: the TOML writer
-/// rounds float noise).
+/// built (a redesign), through its TOML form (the TOML writer rounds float noise within 2
+/// ulps; the dynamics measured equal to 7.4e-16 relative).
 #[pyclass(module = "denoc", name = "Robot", frozen)]
 pub struct Robot {
     /// The compiled arm the kernels run on.
@@ -44,7 +44,6 @@ impl Robot {
     }
 
     /// A Python `Robot` from an arm the library built (a redesign, a lumped arm).
-    #[allow(dead_code)] // the design and simulation bindings use it
     pub fn from_robot(robot: denoc::Robot) -> Robot {
         let spec = robot.to_spec();
         Robot::from_parts(robot, spec, None, Vec::new())
@@ -112,6 +111,17 @@ pub fn load(model: std::path::PathBuf, tip: Option<String>, set: Option<&Bound<'
         .to_str()
         .ok_or_else(|| errors::option("model", &shown, "the path is not valid UTF-8: rename the file"))?;
     load_model(model, tip, set_values(set)?)
+}
+
+/// The arm argument: a `denoc.Robot`, or a model name or path for :func:`denoc.load`.
+pub(crate) fn robot_arg<'py>(py: Python<'py>, what: &str, v: &Bound<'py, PyAny>) -> PyResult<Bound<'py, Robot>> {
+    if let Ok(r) = v.cast::<Robot>() {
+        return Ok(r.clone());
+    }
+    match v.extract::<String>() {
+        Ok(model) => Bound::new(py, load_model(&model, None, Vec::new())?),
+        Err(_) => Err(errors::option(what, &v.to_string(), "must be a denoc.Robot or a model name or path")),
+    }
 }
 
 /// [`load`] for Rust callers: a model name or path, its tip link, values for its symbols.

@@ -7,7 +7,6 @@
 
 use crate::arrays;
 use crate::errors;
-use crate::robot::Robot;
 use crate::simulation::Simulation;
 use denoc::simulate::{self as sim, setting, Bandwidth, ControllerKind, Method, Scenario, Tolerances, TrajectoryKind};
 use denoc::Error;
@@ -94,36 +93,9 @@ fn positive_opt(what: &str, v: Option<f64>) -> PyResult<Option<f64>> {
     v.map(|v| positive(what, v)).transpose()
 }
 
-/// A joint vector `(n,)` from any array-like.
-fn joint_vector(obj: Option<&Bound<'_, PyAny>>, what: &str, n: usize) -> PyResult<Option<Vec<f64>>> {
-    let Some(obj) = obj.filter(|o| !o.is_none()) else { return Ok(None) };
-    let s = arrays::states(obj, what, n)?;
-    if let Some(rows) = s.rows {
-        let (expected, found) = (format!("({n},)"), format!("({rows}, {n})"));
-        return Err(errors::input(
-            what,
-            expected.clone(),
-            found.clone(),
-            format!("{what}: expected shape {expected} (one value per joint), found {found}"),
-        ));
-    }
-    Ok(Some(s.slice().to_vec()))
-}
-
-/// A `denoc.Robot`, or a model name or path loaded as `denoc.load` does.
-fn arm(obj: &Bound<'_, PyAny>) -> PyResult<denoc::Robot> {
-    if let Ok(r) = obj.cast::<Robot>() {
-        return Ok(r.get().robot.clone());
-    }
-    match obj.extract::<String>() {
-        Ok(name) => Ok(crate::robot::load_model(&name, None, Vec::new())?.robot),
-        Err(_) => Err(errors::input(
-            "robot",
-            "a denoc.Robot or a model name".into(),
-            obj.get_type().name()?.to_string(),
-            "robot: expected a denoc.Robot or a model name or path".into(),
-        )),
-    }
+/// A `denoc.Robot` argument, or a model name or path loaded as `denoc.load` does.
+fn arm(py: Python<'_>, what: &str, obj: &Bound<'_, PyAny>) -> PyResult<denoc::Robot> {
+    Ok(crate::robot::robot_arg(py, what, obj)?.get().robot.clone())
 }
 
 /// The integrator settings (`--integrator`, `--step`, `--rtol`, `--atol`, and the adaptive
@@ -240,7 +212,7 @@ pub fn simulate(
     model: Option<&Bound<'_, PyAny>>,
     gains_from: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Simulation> {
-    let plant = arm(robot)?;
+    let plant = arm(py, "robot", robot)?;
     let n = plant.dof();
     let kind = controller_kind(controller)?;
     let path = trajectory_kind(trajectory)
@@ -250,9 +222,9 @@ pub fn simulate(
     let scenario = Scenario {
         controller: kind,
         trajectory: path,
-        from: joint_vector(from_, "from_", n)?,
-        to: joint_vector(to, "to", n)?,
-        initial_velocity: joint_vector(from_qd, "from_qd", n)?,
+        from: arrays::one_state(from_, "from_", n)?,
+        to: arrays::one_state(to, "to", n)?,
+        initial_velocity: arrays::one_state(from_qd, "from_qd", n)?,
         move_time: positive("move_time", move_time)?,
         duration: positive_opt("duration", duration)?,
         method,
@@ -260,8 +232,8 @@ pub fn simulate(
         bandwidth: Bandwidth { omega: positive("omega", omega)?, zeta: positive("zeta", zeta)? },
         torque_limits: !no_torque_limits,
     };
-    let model = model.filter(|m| !m.is_none()).map(arm).transpose()?;
-    let gains_from = gains_from.filter(|m| !m.is_none()).map(arm).transpose()?;
+    let model = model.filter(|m| !m.is_none()).map(|m| arm(py, "model", m)).transpose()?;
+    let gains_from = gains_from.filter(|m| !m.is_none()).map(|m| arm(py, "gains_from", m)).transpose()?;
     let outcome = py
         .detach(|| {
             let model = model.as_ref().unwrap_or(&plant);

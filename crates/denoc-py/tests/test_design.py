@@ -190,11 +190,11 @@ def test_a_design_pickles_by_running_again(constant):
     again = pickle.loads(pickle.dumps(infeasible))
     assert again.to_dict() == infeasible.to_dict() and again.alternatives[0] == infeasible.alternatives[0]
     # the arguments are kept as they were given, not as the caller changes them later (the
-    # arm pickles through its TOML, whose writer rounds float noise below 1e-12 relative)
+    # arm pickles through its TOML, whose writer rounds float noise within 2 ulps)
     rules = ["1:fixed"]
     d = denoc.simplify("planar-2r", link=rules, samples=10)
     rules.append("2:fixed")
-    assert close(pickle.loads(pickle.dumps(d)).to_dict(), d.to_dict())
+    assert close(pickle.loads(pickle.dumps(d)).to_dict(), d.to_dict(), rtol=1e-12)
 
 
 def close(a, b, rtol=1e-9):

@@ -12,33 +12,29 @@ for a constant, decoupled GIM::
 Guide: docs/python.md of the repository.
 """
 
-from ._denoc import Robot, __version__, _unpickle_robot, bundled_models, check, load, loads
-from ._denoc import Simulation, _unpickle_simulation, simulate
-from ._analysis import Condition, Conditions
-from ._denoc import Analysis, Element, analyze
-from ._problem import Problem
-
 import collections.abc as _collections_abc
-from ._denoc import Design, _unpickle_design, report, simplify
-from ._design import Alternative, Reason
-from .errors import (
-    BranchingTreeError,
-    ConflictError,
-    DegreeError,
-    Error,
-    FileError,
-    InputError,
-    ModelError,
-    NotPhysicalError,
-    OptionError,
-    OutOfRangeError,
-    OutputError,
-    SimulationError,
-    SingularInertiaError,
-    TooLargeError,
-    UnknownModelError,
-    UnknownSymbolError,
+
+from . import errors as _errors
+from ._analysis import Condition, Conditions
+from ._denoc import (
+    Analysis,
+    Design,
+    Element,
+    Robot,
+    Simulation,
+    __version__,
+    analyze,
+    bundled_models,
+    check,
+    load,
+    loads,
+    report,
+    simplify,
+    simulate,
 )
+from ._design import Alternative, Reason
+from ._problem import Problem
+from .errors import *  # noqa: F401,F403 (every exception class, listed in errors.__all__)
 
 __all__ = [
     "Robot",
@@ -59,23 +55,8 @@ __all__ = [
     "Reason",
     "Alternative",
     "report",
-    "Error",
-    "ModelError",
-    "UnknownModelError",
-    "BranchingTreeError",
-    "FileError",
-    "OutputError",
-    "InputError",
-    "OptionError",
-    "UnknownSymbolError",
-    "OutOfRangeError",
-    "ConflictError",
-    "TooLargeError",
-    "SingularInertiaError",
-    "NotPhysicalError",
-    "DegreeError",
-    "SimulationError",
     "__version__",
 ]
+__all__ += _errors.__all__
 
 _collections_abc.Mapping.register(Simulation)  # run["q"], keys(), items(), ...

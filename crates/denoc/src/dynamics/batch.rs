@@ -75,9 +75,32 @@ impl Kernel {
         }
     }
 
-    /// One state: the one-state kernel on `ws`, its result copied to `out`.
-    fn run(self, robot: &Robot, ws: &mut Workspace, x: [&[f64]; 3], out: &mut [f64]) -> Result<()> {
-        let result: &[f64] = match self {
+    /// One state: the one-state kernel on `ws`, its inputs in the order of
+    /// [`Kernel::inputs`] (extra entries ignored); the result is the kernel's, in `ws` (a
+    /// matrix row-major). Nothing is allocated.
+    ///
+    /// # Errors
+    /// The kernel's: [`Error::DimensionMismatch`], [`Error::NonFinite`],
+    /// [`Error::SingularInertia`] (forward dynamics).
+    ///
+    /// ```
+    /// use denoc::dynamics::{self, batch::Kernel, Workspace};
+    /// let robot = denoc::model::bundled("planar-2r").unwrap();
+    /// let mut ws = Workspace::new(&robot);
+    /// let q = [0.3, -0.2];
+    /// let g = Kernel::Gravity.compute(&robot, &mut ws, &[&q]).unwrap().to_vec();
+    /// assert_eq!(g, dynamics::gravity(&robot, &mut ws, &q).unwrap());
+    /// ```
+    pub fn compute<'w>(self, robot: &Robot, ws: &'w mut Workspace, x: &[&[f64]]) -> Result<&'w [f64]> {
+        let names = self.inputs();
+        if x.len() < names.len() {
+            return Err(Error::DimensionMismatch {
+                what: format!("inputs of the {self:?} kernel ({})", names.join(", ")),
+                expected: names.len(),
+                found: x.len(),
+            });
+        }
+        Ok(match self {
             Kernel::Gim => gim(robot, ws, x[0])?.as_slice(),
             Kernel::Inverse => inverse_dynamics(robot, ws, x[0], x[1], x[2])?,
             Kernel::Forward => forward_dynamics(robot, ws, x[0], x[1], x[2])?,
@@ -85,9 +108,7 @@ impl Kernel {
             Kernel::Gravity => gravity(robot, ws, x[0])?,
             Kernel::Coriolis => coriolis(robot, ws, x[0], x[1])?.as_slice(),
             Kernel::NonlinearEffects => nonlinear_effects(robot, ws, x[0], x[1])?,
-        };
-        out.copy_from_slice(result);
-        Ok(())
+        })
     }
 }
 
@@ -143,7 +164,8 @@ fn run_rows(
         for (slot, input) in x.iter_mut().zip(inputs) {
             *slot = &input[row * n..(row + 1) * n];
         }
-        kernel.run(robot, ws, x, row_out).map_err(|e| Error::InState { state: row, source: Box::new(e) })?;
+        let result = kernel.compute(robot, ws, &x).map_err(|e| Error::InState { state: row, source: Box::new(e) })?;
+        row_out.copy_from_slice(result);
     }
     Ok(())
 }

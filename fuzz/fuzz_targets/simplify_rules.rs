@@ -50,7 +50,7 @@ struct Input {
     rules: Vec<Rule>,
     samples: u8,
     seed: u64,
-    reach_factor: Option<Num>,
+    envelope_radius: Option<Num>,
     allow_free: bool,
 }
 
@@ -81,8 +81,8 @@ fuzz_target!(|data: &[u8]| {
         input.lump.map(|(keep, at)| Lump { keep: keep as usize % 5, at: at.iter().take(6).map(|x| x.0).collect() });
     request.samples = input.samples as usize % 5;
     request.seed = input.seed;
-    if let Some(r) = input.reach_factor {
-        request.reach_factor = r.0;
+    if let Some(r) = input.envelope_radius {
+        request.envelope_radius = Some(r.0);
     }
     request.allow_free = input.allow_free;
     request.links = input

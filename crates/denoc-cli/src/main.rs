@@ -195,7 +195,7 @@ enum Command {
                       constant,balanced are accepted. Partial targets: --joints for a block of joints, --lump for \
                       the proximal joints with the distal links locked as one rigid payload. Per link: what may \
                       change (--link), mass-centre box or ellipsoid, largest added mass, cost weight. First only \
-                      counter-masses are added (within a reach bound); if that fails, mass centres and inertias \
+                      counter-masses are added (solid parts inside each link's envelope); if that fails, mass centres and inertias \
                       may move as the link rules allow. The result is verified at random configurations and from \
                       its exact Fourier coefficients, and printed with the change per link, the counter-masses, \
                       the constant GIM and its U D U^T factors. An impossible target is explained (parallel \
@@ -451,7 +451,7 @@ mod tests {
         assert_eq!(flag_of(&option("number of batches")), Some("--batches"));
         assert_eq!(flag_of(&option("batch time")), Some("--batch-ms"));
         assert_eq!(flag_of(&option("tip link")), Some("--tip"));
-        assert_eq!(flag_of(&option("reach factor")), None);
+        assert_eq!(flag_of(&option("envelope radius")), None);
         let length = denoc::Error::DimensionMismatch { what: "qdd".into(), expected: 2, found: 3 };
         assert_eq!(flag_of(&length), Some("--qdd"));
         assert_eq!(flag_of(&denoc::Error::SingularInertia { joint: 1, pivot: 0, value: 0.0 }), None);

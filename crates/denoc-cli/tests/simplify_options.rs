@@ -241,10 +241,26 @@ fn malformed_options_exit_2_naming_the_flag_and_write_nothing() {
             &["--samples", "1000001 samples", "limit of 1000000"],
         ),
         ("planar-2r", &["--target", "constant", "--elements", "3:1"], &["--elements 3:1", "2 joints"]),
-        ("planar-2r", &["--target", "constant", "--reach-factor", "0"], &["--reach-factor = 0: must be positive"]),
-        ("planar-2r", &["--target", "constant", "--reach-factor", "-1"], &["--reach-factor = -1: must be positive"]),
-        ("planar-2r", &["--target", "constant", "--reach-factor", "nan"], &["--reach-factor = NaN"]),
-        ("planar-2r", &["--target", "constant", "--reach-factor", "x"], &["--reach-factor", "'x'"]),
+        (
+            "planar-2r",
+            &["--target", "constant", "--envelope-radius", "0"],
+            &["--envelope-radius = 0: must be positive"],
+        ),
+        (
+            "planar-2r",
+            &["--target", "constant", "--envelope-radius", "-1"],
+            &["--envelope-radius = -1: must be positive"],
+        ),
+        ("planar-2r", &["--target", "constant", "--envelope-radius", "nan"], &["--envelope-radius = NaN"]),
+        ("planar-2r", &["--target", "constant", "--envelope-radius", "x"], &["--envelope-radius", "'x'"]),
+        ("planar-2r", &["--target", "constant", "--envelope", "2:sphere,1"], &["--envelope", "capsule or box"]),
+        (
+            "planar-2r",
+            &["--target", "constant", "--envelope", "3:capsule,0.1"],
+            &["--envelope", "link 3 does not exist"],
+        ),
+        ("planar-2r", &["--target", "constant", "--envelope", "2:capsule,-0.1"], &["--envelope", "radius -0.1 m"]),
+        ("planar-2r", &["--target", "constant", "--material", "wood"], &["--material", "steel"]),
         ("saha2006-fig3", &["--target", "constant", "--seed", "-1"], &["--seed", "-1"]),
         (
             "planar-2r",
@@ -308,30 +324,75 @@ fn element_target_on_fig3() {
 
 #[test]
 fn material_is_only_added_unless_free_is_given() {
-    // balancing the Panda with counter-masses within the default reach fails; moving material
-    // would do it: by default an alternative, exit 1
+    // balancing the Panda with counter-masses inside the default envelopes (spheres about the
+    // joint origins) fails; moving material would do it: by default an alternative, exit 1
     let j = denoc(["simplify", "panda", "--target", "balanced", "--json"]).expect_code(1).json();
     let reason = j["reason"].as_str().unwrap();
-    assert!(reason.contains("reach factor 1.5"), "{reason}");
-    let held = j["reasons"].as_array().unwrap().iter().find(|r| r["kind"] == "held_by_bounds").unwrap();
-    assert_eq!(held["reach_factor"], 1.5, "{held}");
+    assert!(reason.contains("the envelopes of link 5 ('panda_link5')"), "{reason}");
+    let small = j["reasons"].as_array().unwrap().iter().find(|r| r["kind"] == "envelopes_too_small").unwrap();
+    let growth = small["growth"].as_f64().unwrap();
+    assert!(growth > 1.0 && growth < 2.0, "{small}");
     let text = denoc(["simplify", "panda", "--target", "balanced"]).expect_code(1).stdout;
-    assert!(text.contains("--reach-factor F sets the counter-masses' reach"), "{text}");
+    assert!(text.contains("growing every envelope's cross-section 1.2"), "{text}");
     let alts = j["alternatives"].as_array().unwrap();
     let free = alts.iter().find(|a| a["options"].as_str().is_some_and(|o| o.ends_with("--free"))).unwrap();
     assert_eq!(free["verified"], true, "{free}");
     assert_eq!(free["options"], "--target balanced --free");
-    // with --free it is the design; with a longer reach, counter-masses do it
+    // with --free it is the design
     let j = denoc(["simplify", "panda", "--target", "balanced", "--free", "--json"]).expect_code(0).json();
     assert_eq!(j["mode"], "free");
     assert!(j["verification"]["exact_gravity"].as_f64().unwrap() <= 1e-9);
-    let j = denoc(["simplify", "panda", "--target", "balanced", "--reach-factor", "3", "--json"]).expect_code(0).json();
-    assert_eq!(j["mode"], "gain_only");
-    // a smaller reach changes the counter-masses of Fig. 3 (still feasible)
-    let far = denoc(["simplify", "saha2006-fig3", "--target", "constant", "--json"]).expect_code(0).json();
-    let near = denoc(["simplify", "saha2006-fig3", "--target", "constant", "--reach-factor", "0.8", "--json"])
+}
+
+#[test]
+fn capsule_envelopes_hold_the_parts_and_say_how_much_they_must_grow() {
+    // Fig. 3 in capsules of radius 0.1 L (9 cm): infeasible, the capsules must grow 2.3x
+    let j = denoc(["simplify", "saha2006-fig3", "--target", "constant", "--envelope-radius", "0.1", "--json"])
+        .expect_code(1)
+        .json();
+    let small = j["reasons"].as_array().unwrap().iter().find(|r| r["kind"] == "envelopes_too_small").unwrap();
+    let growth = small["growth"].as_f64().unwrap();
+    assert!(growth > 2.0 && growth < 2.6, "{small}");
+    // grown past that (radius 0.3 L), feasible: every part inside its capsule, the parts' mass
+    // is the added mass, and the envelopes are in the JSON
+    let j = denoc(["simplify", "saha2006-fig3", "--target", "constant", "--envelope-radius", "0.3", "--json"])
         .expect_code(0)
         .json();
-    let (a, b) = (far["added_mass"].as_f64().unwrap(), near["added_mass"].as_f64().unwrap());
-    assert!(b > a, "a shorter reach needs more mass: {b} vs {a}");
+    let parts = j["parts"].as_array().unwrap();
+    assert!(!parts.is_empty());
+    let mass: f64 = parts.iter().map(|p| p["mass"].as_f64().unwrap()).sum();
+    assert!((mass - j["added_mass"].as_f64().unwrap()).abs() < 1e-9 * mass, "{mass}");
+    let envelopes = j["envelopes"].as_array().unwrap();
+    for p in parts {
+        let e = &envelopes[p["link"].as_u64().unwrap() as usize - 1];
+        assert_eq!(e["kind"], "capsule");
+        let (a, b, r) = (vec3(&e["from"]), vec3(&e["to"]), e["radius"].as_f64().unwrap());
+        // a block lies inside the capsule when its 8 corners do (the distance to a segment is convex)
+        for corner in block_corners(p) {
+            assert!(distance_to_segment(corner, a, b) <= r + 1e-12, "{p}");
+        }
+    }
+}
+
+fn vec3(v: &serde_json::Value) -> [f64; 3] {
+    std::array::from_fn(|i| v[i].as_f64().unwrap())
+}
+
+/// The corners of a block part of the JSON: centre ± half edges along (axis, second, axis × second).
+fn block_corners(p: &serde_json::Value) -> Vec<[f64; 3]> {
+    let (c, u, v, size) = (vec3(&p["position"]), vec3(&p["axis"]), vec3(&p["second_axis"]), vec3(&p["size"]));
+    let w = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]];
+    let mut out = Vec::new();
+    for i in 0..8 {
+        let s = |bit: usize, k: usize| if i & bit == 0 { -0.5 * size[k] } else { 0.5 * size[k] };
+        out.push(std::array::from_fn(|d| c[d] + s(1, 0) * u[d] + s(2, 1) * v[d] + s(4, 2) * w[d]));
+    }
+    out
+}
+
+fn distance_to_segment(x: [f64; 3], a: [f64; 3], b: [f64; 3]) -> f64 {
+    let d: [f64; 3] = std::array::from_fn(|i| b[i] - a[i]);
+    let len2: f64 = d.iter().map(|v| v * v).sum();
+    let t = if len2 > 0.0 { ((0..3).map(|i| (x[i] - a[i]) * d[i]).sum::<f64>() / len2).clamp(0.0, 1.0) } else { 0.0 };
+    (0..3).map(|i| (x[i] - a[i] - t * d[i]).powi(2)).sum::<f64>().sqrt()
 }

@@ -55,16 +55,22 @@ pub struct Design {
 /// * ``max_added_mass``: kg for every link (a number), ``"K:KG"``, ``{K: kg}`` or a list.
 /// * ``weight``: cost weight per link, ``"K:W"``, ``{K: w}`` or a list.
 /// * ``counter_masses_only`` (the default behaviour, said explicitly), ``free`` (accept moving
-///   mass centres and inertias when counter-masses alone fail), ``reach_factor`` (the
-///   counter-masses' reach, > 0), ``samples`` (random configurations of the verification,
-///   1 to 1000000), ``seed``.
+///   mass centres and inertias when counter-masses alone fail), ``samples`` (random
+///   configurations of the verification, 1 to 1000000), ``seed``.
+/// * ``envelope``: where material may be added per link, ``"K:capsule,R"``,
+///   ``"K:capsule,FX,FY,FZ,TX,TY,TZ,R"``, ``"K:box,XLO,XHI,YLO,YHI,ZLO,ZHI"``, ``{K: "capsule,R"}``
+///   or a list; ``envelope_radius``: capsules of that radius relative to the arm's length
+///   scale around every link instead of the default spheres; ``material`` (``"steel"``,
+///   ``"tungsten"``, ``"brass"``, ``"aluminium"``, ``"lead"``) and ``shape`` (``"block"``,
+///   ``"cylinder"``) of the counterweights.
 ///
 /// A bad value raises :class:`denoc.OptionError` (a ``ValueError``) whose ``what`` names the
 /// argument. Writing the new arm (the CLI's ``--out``) is ``design.robot.save(path)``.
 #[pyfunction]
 #[pyo3(signature = (robot, *, target = None, joints = None, elements = None, lump = None, lump_at = None,
     link = None, com_box = None, com_ellipsoid = None, max_added_mass = None, weight = None,
-    counter_masses_only = false, free = false, reach_factor = 1.5, samples = 1000, seed = 1))]
+    counter_masses_only = false, free = false, envelope = None, envelope_radius = None, material = String::from("steel"),
+    shape = String::from("block"), samples = 1000, seed = 1))]
 #[allow(clippy::too_many_arguments)]
 pub fn simplify<'py>(
     py: Python<'py>,
@@ -81,7 +87,10 @@ pub fn simplify<'py>(
     weight: Option<Bound<'py, PyAny>>,
     counter_masses_only: bool,
     free: bool,
-    reach_factor: f64,
+    envelope: Option<Bound<'py, PyAny>>,
+    envelope_radius: Option<f64>,
+    material: String,
+    shape: String,
     samples: i64,
     seed: i64,
 ) -> PyResult<Design> {
@@ -99,7 +108,10 @@ pub fn simplify<'py>(
         weight,
         counter_masses_only,
         free,
-        reach_factor,
+        envelope,
+        envelope_radius,
+        material,
+        shape,
         samples,
         seed,
     };
@@ -113,11 +125,12 @@ pub fn simplify<'py>(
     Ok(Design { report, robot: new, input: arm.unbind(), kwargs: kwargs.to_dict(py)?.unbind(), json })
 }
 
-/// The keyword argument a library setting or link field stands for (`reach factor` →
-/// `reach_factor`, `..., field weight` → `weight`), as the CLI names the flag.
+/// The keyword argument a library setting or link field stands for (`envelope radius` →
+/// `envelope_radius`, `..., field weight` → `weight`), as the CLI names the flag.
 fn kwarg_of(what: &str) -> Option<&'static str> {
     Some(match what {
-        "reach factor" => "reach_factor",
+        "envelope radius" => "envelope_radius",
+        w if w.starts_with("envelope of link") => "envelope",
         "verification samples" => "samples",
         "targeted joints" | "joint" => "joints",
         "targeted elements" | "element row or column" => "elements",
@@ -129,7 +142,7 @@ fn kwarg_of(what: &str) -> Option<&'static str> {
             "com_box" => "com_box",
             "com_ellipsoid" => "com_ellipsoid",
             "max_added_mass" => "max_added_mass",
-            "added_reach" => "reach_factor",
+            "envelope" | "added_spread" => "envelope",
             _ => return None,
         },
     })
@@ -290,11 +303,28 @@ impl Design {
     /// What changed per link (empty when infeasible): a list of dicts with ``link``
     /// (1-based), ``name``, ``mass_before``/``mass_after`` (kg), ``com_before``/``com_after``
     /// (m, compiled link frame), ``inertia_before``/``inertia_after`` (kg·m² about the mass
-    /// centre: ``xx``, ``xy``, ...) and ``counter_masses`` (the added material as point
-    /// masses and bars, or ``None``).
+    /// centre: ``xx``, ``xy``, ...) and ``parts`` (the link's counterweights, as in
+    /// :attr:`parts`).
     #[getter]
     fn changes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         self.dict(py)?.get_item("changes")
+    }
+
+    /// The bill of materials: one dict per counterweight (``link`` 1-based, ``material``,
+    /// ``shape`` ``"block"`` or ``"cylinder"``, ``mass`` kg, ``position`` of its centre and
+    /// ``axis``, compiled link frame, m; ``size`` and ``second_axis`` for a block, ``radius`` and
+    /// ``length`` for a cylinder). Empty when infeasible or nothing was added.
+    #[getter]
+    fn parts<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.dict(py)?.get_item("parts")
+    }
+
+    /// The bill of materials as CSV text (the CLI's ``--bom FILE.csv``; empty when infeasible).
+    fn bom_csv(&self) -> String {
+        self.report.design().map_or(String::new(), |d| {
+            let parts: Vec<_> = d.parts().cloned().collect();
+            denoc::design::bom_csv(&parts)
+        })
     }
 
     /// The redesigned arm (every joint, named ``NAME-TARGET``) as a :class:`denoc.Robot`, or

@@ -23,7 +23,10 @@ pub struct Kwargs<'py> {
     pub weight: Option<Bound<'py, PyAny>>,
     pub counter_masses_only: bool,
     pub free: bool,
-    pub reach_factor: f64,
+    pub envelope: Option<Bound<'py, PyAny>>,
+    pub envelope_radius: Option<f64>,
+    pub material: String,
+    pub shape: String,
     pub samples: i64,
     pub seed: i64,
 }
@@ -50,6 +53,7 @@ impl<'py> Kwargs<'py> {
             ("com_ellipsoid", &self.com_ellipsoid),
             ("max_added_mass", &self.max_added_mass),
             ("weight", &self.weight),
+            ("envelope", &self.envelope),
         ];
         for (name, value) in optional {
             if let Some(v) = value {
@@ -58,7 +62,9 @@ impl<'py> Kwargs<'py> {
         }
         d.set_item("counter_masses_only", self.counter_masses_only)?;
         d.set_item("free", self.free)?;
-        d.set_item("reach_factor", self.reach_factor)?;
+        d.set_item("envelope_radius", self.envelope_radius)?;
+        d.set_item("material", &self.material)?;
+        d.set_item("shape", &self.shape)?;
         d.set_item("samples", self.samples)?;
         d.set_item("seed", self.seed)?;
         Ok(d)
@@ -90,7 +96,10 @@ impl<'py> Kwargs<'py> {
             weight: each("weight", &self.weight, opts::weight_arg)?,
             counter_masses_only: self.counter_masses_only,
             free: self.free,
-            reach_factor: self.reach_factor,
+            envelope: each("envelope", &self.envelope, opts::envelope_arg)?,
+            envelope_radius: self.envelope_radius,
+            material: parsed("material", &self.material, opts::material_arg)?,
+            shape: parsed("shape", &self.shape, opts::shape_arg)?,
             samples,
             seed,
         };

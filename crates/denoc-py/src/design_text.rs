@@ -49,7 +49,11 @@ pub fn text(r: &SimplifyReport) -> String {
             num(c.mass[1]),
             triple(c.com[0].to_array()),
             triple(c.com[1].to_array()),
-            c.counter_masses.as_ref().map_or(String::new(), |m| format!(", counter-masses {} kg", num(m.mass)))
+            if c.parts.is_empty() {
+                String::new()
+            } else {
+                format!(", {} part(s), {} kg", c.parts.len(), num(c.parts.iter().map(|p| p.mass).sum()))
+            }
         );
     }
     s += "constant GIM (kg·m²):\n";

@@ -53,7 +53,7 @@ def test_fig3_constant_is_feasible_and_its_gim_does_not_vary(constant):
     # the changes: one per link, material only added
     assert [c["link"] for c in d.changes] == [1, 2, 3]
     assert all(c["mass_after"] >= c["mass_before"] for c in d.changes)
-    assert d.changes[2]["counter_masses"]["mass"] > 0
+    assert sum(p["mass"] for p in d.changes[2]["parts"]) > 0
 
 
 def test_fig3_decoupled_is_infeasible_by_parallel_axes_and_decoupled_on_joints_1_2_is_met(fig3):
@@ -105,7 +105,9 @@ SAME = [
     (["--target", "constant", "--com-ellipsoid", "3:0,0,0,1,1,1"], {"com_ellipsoid": "3:0,0,0,1,1,1"}),
     (["--target", "constant", "--max-added-mass", "5", "--max-added-mass", "2:0.3"], {"max_added_mass": [5, "2:0.3"]}),
     (["--target", "constant", "--weight", "2:10"], {"weight": {2: 10.0}}),
-    (["--target", "constant", "--counter-masses-only", "--reach-factor", "2.5"], {"counter_masses_only": True, "reach_factor": 2.5}),
+    (["--target", "constant", "--counter-masses-only", "--envelope-radius", "0.3"], {"counter_masses_only": True, "envelope_radius": 0.3}),
+    (["--target", "constant", "--envelope-radius", "0.3", "--envelope", "3:capsule,0.25", "--material", "tungsten", "--shape", "cylinder"],
+     {"envelope_radius": 0.3, "envelope": {3: "capsule,0.25"}, "material": "tungsten", "shape": "cylinder"}),
     (["--target", "constant", "--samples", "20", "--seed", "9"], {"samples": 20, "seed": 9}),
 ]
 
@@ -152,7 +154,9 @@ BAD = [
     ({"max_added_mass": "2:inf"}, "max_added_mass"),
     ({"weight": "7:1"}, "weight"),
     ({"free": True, "counter_masses_only": True}, "free"),
-    ({"reach_factor": -1.0}, "reach_factor"),
+    ({"envelope_radius": -1.0}, "envelope_radius"),
+    ({"envelope": "2:sphere,1"}, "envelope"),
+    ({"material": "wood"}, "material"),
     ({"samples": 0}, "samples"),
     ({"samples": -5}, "samples"),
     ({"seed": -1}, "seed"),

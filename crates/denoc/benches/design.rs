@@ -31,7 +31,12 @@ fn gain_only_problem(robot: &Robot) -> DesignProblem {
     let mut problem = DesignProblem::new(a, DVector::zeros(rows), robot_parameters(robot)).expect("problem");
     for link in &mut problem.links {
         link.gain_only = true;
-        link.added_reach = Some(1.5 * link.scale.length.max(1.0));
+        let radius = 1.5 * link.scale.length.max(1.0);
+        link.envelope = Some(denoc::design::Ellipsoid {
+            centre: denoc::spatial::Vec3::zero(),
+            axes: nalgebra::Matrix3::identity(),
+            semi_axes: [radius; 3],
+        });
     }
     problem
 }

@@ -13,7 +13,7 @@ use denoc::model::{self, samples};
 use denoc::model::{spatial_inertia_of, standard_parameters_of, LinkParameters};
 use denoc::spatial::{Sym3, Vec3};
 use denoc::{Error, Robot};
-use nalgebra::{DMatrix, DVector, Matrix4, SMatrix, SVector, SymmetricEigen, Vector4};
+use nalgebra::{DMatrix, DVector, Matrix3, Matrix4, SMatrix, SVector, SymmetricEigen, Vector4};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -480,8 +480,14 @@ fn gain_only_balance_adds_a_counter_mass_on_the_other_side() {
     assert!(sol.links[0].gain_margin.unwrap() >= -sol.tolerance);
 }
 
+/// The sphere of radius `r` about the link origin as an envelope ellipsoid.
+fn sphere(r: f64) -> denoc::design::Ellipsoid {
+    denoc::design::Ellipsoid { centre: Vec3::zero(), axes: Matrix3::identity(), semi_axes: [r; 3] }
+}
+
 #[test]
 fn gain_only_respects_mass_and_reach_bounds() {
+    // the reach bound is the envelope of a sphere about the link origin: tr(ΔΣ) ≤ R² Δm
     // Same balancing, but the counter-mass may weigh at most 1 kg and sit within 0.5 m.
     let (m0, cx) = (2.0, 0.2);
     let p0 = PseudoInertia::from_mass_com(m0, &Vec3::new(cx, 0.0, 0.0), &Sym3::new(0.01, 0.02, 0.025, 0.0, 0.0, 0.0));
@@ -491,7 +497,7 @@ fn gain_only_respects_mass_and_reach_bounds() {
     problem.links[0].scale = LinkScale { mass: m0, length: 0.1 }; // unbounded optimum: 4 kg at 0.1 m
     problem.links[0].gain_only = true;
     problem.links[0].max_added_mass = Some(1.0);
-    problem.links[0].added_reach = Some(0.5);
+    problem.links[0].envelope = Some(sphere(0.5));
     let sol = solve(&problem, &SolverOptions::default()).unwrap();
     assert_eq!(sol.status, Status::Converged, "{}", sol.explain());
     let added = PseudoInertia::from_parameters(&sol.link(0)) - p0;
@@ -852,7 +858,7 @@ fn constant_gim_designs_of_planar_2r_and_fig3_verify_with_the_kernels() {
                 l.gain_only = gain_only;
                 // Without a reach bound the nearest added body may be inertia without mass
                 // (the cheapest change in the metric), which no counter-mass can build.
-                l.added_reach = gain_only.then_some(1.0);
+                l.envelope = gain_only.then(|| sphere(1.0));
             }
             let sol = solve(&problem, &SolverOptions::default()).unwrap();
             assert_eq!(sol.status, Status::Converged, "{name} gain-only {gain_only}: {}", sol.explain());

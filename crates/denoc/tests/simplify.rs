@@ -54,7 +54,7 @@ fn fig3_constant_is_feasible_with_the_corrected_conditions() {
     for c in &d.changes {
         assert!(c.mass[1] >= c.mass[0] - 1e-12);
     }
-    assert!(d.changes[2].counter_masses.as_ref().is_some_and(|c| !c.points.is_empty()));
+    assert!(!d.changes[2].parts.is_empty());
     // U D Uᵀ of the constant GIM reproduces it
     let (gim, f) = (&d.gim, d.factors.as_ref().unwrap());
     assert!((f.product() - gim).abs().max() < 1e-12 * gim.abs().max());

@@ -248,8 +248,8 @@ fn bad_requests_are_refused() {
         matches!(weight, Err(Error::InvalidOption { ref what, ref value, .. }) if what.ends_with("field weight") && value == "-1")
     );
     for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
-        let e = with(&|r| r.reach_factor = bad);
-        assert!(matches!(e, Err(Error::InvalidOption { ref what, .. }) if what == "reach factor"), "{bad}: {e:?}");
+        let e = with(&|r| r.envelope_radius = Some(bad));
+        assert!(matches!(e, Err(Error::InvalidOption { ref what, .. }) if what == "envelope radius"), "{bad}: {e:?}");
     }
     assert!(
         matches!(with(&|r| r.samples = 0), Err(Error::InvalidOption { ref what, .. }) if what == "verification samples")

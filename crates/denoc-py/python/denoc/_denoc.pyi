@@ -230,6 +230,9 @@ class Design:
     @property
     def changes(self) -> list[dict[str, Any]]: ...
     @property
+    def parts(self) -> list[dict[str, Any]]: ...
+    def bom_csv(self) -> str: ...
+    @property
     def robot(self) -> Optional[Robot]: ...
     @property
     def verification(self) -> Optional[dict[str, Any]]: ...
@@ -261,7 +264,10 @@ def simplify(
     weight: Union[str, dict[int, float], Sequence[str], None] = None,
     counter_masses_only: bool = False,
     free: bool = False,
-    reach_factor: float = 1.5,
+    envelope: Union[str, dict[int, str], Sequence[str], None] = None,
+    envelope_radius: Optional[float] = None,
+    material: str = "steel",
+    shape: str = "block",
     samples: int = 1000,
     seed: int = 1,
 ) -> Design: ...

@@ -31,6 +31,9 @@
 //! ```
 
 pub mod counter_mass;
+pub mod envelope;
+pub mod parts;
+pub mod price;
 pub mod pseudo_inertia;
 mod serialize;
 pub mod simplify;
@@ -38,6 +41,9 @@ pub mod solver;
 
 use crate::model::{spatial_inertia_of, standard_parameters_of};
 pub use counter_mass::{realize, CounterMasses, PointMass, ThinBar};
+pub use envelope::{arm_length_scale, Ellipsoid, Envelope, DEFAULT_ENVELOPE_RADIUS};
+pub use parts::{bom_csv, build_parts, spread_floor, Material, Part, PartShape, Solid, Unbuildable};
+pub use price::{price, BeforeAfter, JointFigures, Price, PriceOptions, Range};
 pub use pseudo_inertia::{project_psd, symmetric_eigen, PseudoInertia};
 pub use simplify::{
     simplify, verify, Alternative, AlternativeRequest, DesignMode, GimTarget, LinkChange, LinkRule, Lump, LumpedResult,

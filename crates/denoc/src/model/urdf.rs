@@ -81,7 +81,7 @@ mod prescan;
 mod write;
 
 pub use prescan::{MAX_DEPTH, MAX_ELEMENTS};
-pub use write::to_string;
+pub use write::{to_string, to_string_with, Attachment, Geometry};
 
 /// Longest message text quoted from a reader (characters).
 const MESSAGE: usize = 300;

@@ -1,14 +1,16 @@
 //! `denoc simplify MODEL --target LIST [--joints LIST] [--lump RANGE [--lump-at Q]]
 //! [--link K:WHAT ...] [--com-box ...] [--com-ellipsoid ...] [--max-added-mass ...]
-//! [--weight K:W ...] [--counter-masses-only | --free] [--reach-factor F] [--samples N] [--seed N] [--out FILE] [--json]`.
+//! [--weight K:W ...] [--counter-masses-only | --free] [--envelope K:... ...] [--envelope-radius F]
+//! [--material M] [--shape S] [--samples N] [--seed N] [--out FILE] [--bom FILE.csv] [--json]`.
 //!
 //! Joints and links are numbered from 1 on the command line and from 0 in the library.
 
 use crate::MODEL_HELP;
 use anyhow::bail;
 pub(super) use denoc::design::simplify::options::options_text;
+use denoc::design::simplify::options::EnvelopeArg;
 use denoc::design::simplify::options::SimplifyOptions;
-use denoc::design::{simplify, SimplifyReport, SimplifyRequest, SimplifyTarget};
+use denoc::design::{simplify, Material, PartShape, SimplifyReport, SimplifyRequest, SimplifyTarget};
 use denoc::model::{toml_format, urdf};
 use denoc::{Error, Robot};
 use serde_json::Value;
@@ -85,10 +87,24 @@ pub struct SimplifyArgs {
     /// inertias (material may be removed); without it such a design is only offered
     #[arg(long)]
     free: bool,
-    /// Reach of the counter-masses: their RMS distance from the link's joint origin at most
-    /// F · max(link size, arm length scale) (F > 0, default 1.5)
-    #[arg(long, value_name = "F", default_value_t = 1.5, allow_negative_numbers = true)]
-    reach_factor: f64,
+    /// Where material may be added to link K (repeatable, the last for a link wins; m,
+    /// compiled link frame): K:capsule,R (the default capsule with radius R),
+    /// K:capsule,FX,FY,FZ,TX,TY,TZ,R (around the segment F-T) or K:box,XLO,XHI,YLO,YHI,ZLO,ZHI.
+    /// The default capsule goes around the link's segment (joint origin to the next joint
+    /// origin, or to the mass centre for the last link)
+    #[arg(long, value_name = "K:KIND,...", value_parser = envelope_arg, allow_hyphen_values = true)]
+    envelope: Vec<PerLink<EnvelopeArg>>,
+    /// Capsule envelopes around every link's segment with radius F times the arm's length
+    /// scale (F > 0, e.g. 0.1) instead of the default spheres about each joint origin of
+    /// radius 1.5 max(link size, arm length scale)
+    #[arg(long, value_name = "F", allow_negative_numbers = true)]
+    envelope_radius: Option<f64>,
+    /// Material of the counterweights: steel, tungsten, brass, aluminium, lead
+    #[arg(long, value_name = "M", default_value = "steel", value_parser = material_arg)]
+    material: Material,
+    /// Shape of the counterweights: block, or cylinder (where the added body allows it)
+    #[arg(long, value_name = "S", default_value = "block", value_parser = shape_arg)]
+    shape: PartShape,
     /// Random configurations of the verification, 1 to 1000000 (each costs a GIM evaluation
     /// per design verified)
     #[arg(long, value_name = "N", default_value_t = 1000, allow_negative_numbers = true)]
@@ -100,6 +116,10 @@ pub struct SimplifyArgs {
     /// target is met
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
+    /// Write the bill of materials (one row per part) here as CSV (atomically) when the
+    /// target is met
+    #[arg(long, value_name = "FILE.csv")]
+    bom: Option<PathBuf>,
     /// Print one JSON object instead of tables
     #[arg(long)]
     json: bool,
@@ -144,7 +164,10 @@ fn request(robot: &Robot, args: &SimplifyArgs) -> anyhow::Result<SimplifyRequest
         weight: args.weight.clone(),
         counter_masses_only: args.counter_masses_only,
         free: args.free,
-        reach_factor: args.reach_factor,
+        envelope_radius: args.envelope_radius,
+        envelope: args.envelope.clone(),
+        material: args.material,
+        shape: args.shape,
         samples: usize::try_from(args.samples).unwrap_or(usize::MAX),
         seed: args.seed,
     };
@@ -164,9 +187,17 @@ pub fn run(robot: &Robot, args: &SimplifyArgs) -> anyhow::Result<bool> {
     let report = simplify(robot, &request).map_err(flagged)?;
     let mut written = None;
     if let (Some(path), Some(is_urdf), Some(new)) = (args.out.as_deref(), urdf_out, report.robot()) {
-        let text = if is_urdf { urdf::to_string(new) } else { toml_format::to_string(new) };
+        let text = match (is_urdf, report.design()) {
+            (true, Some(d)) => d.to_urdf(robot).map_err(flagged)?,
+            (true, None) => urdf::to_string(new),
+            (false, _) => toml_format::to_string(new),
+        };
         denoc::file::write_atomic(path, text.as_bytes())?;
         written = Some(path.display().to_string());
+    }
+    if let (Some(path), Some(d)) = (args.bom.as_deref(), report.design()) {
+        let parts: Vec<_> = d.parts().cloned().collect();
+        denoc::file::write_atomic(path, denoc::design::bom_csv(&parts).as_bytes())?;
     }
     if args.json {
         println!("{}", denoc::json::to_string(&to_json(&report, written.as_deref())?)?);
@@ -179,7 +210,8 @@ pub fn run(robot: &Robot, args: &SimplifyArgs) -> anyhow::Result<bool> {
 /// The flag of a library setting named by `what` ([`Error::InvalidOption`] and friends).
 fn flag_of(what: &str) -> Option<&'static str> {
     Some(match what {
-        "reach factor" => "--reach-factor",
+        "envelope radius" => "--envelope-radius",
+        w if w.starts_with("envelope of link") => "--envelope",
         "verification samples" => "--samples",
         "targeted joints" | "joint" => "--joints",
         "targeted elements" | "element row or column" => "--elements",
@@ -191,14 +223,14 @@ fn flag_of(what: &str) -> Option<&'static str> {
             "com_box" => "--com-box",
             "com_ellipsoid" => "--com-ellipsoid",
             "max_added_mass" => "--max-added-mass",
-            "added_reach" => "--reach-factor",
+            "envelope" | "added_spread" => "--envelope",
             _ => return None,
         },
     })
 }
 
 /// A library error in the command line's words: the flag it concerns in front
-/// (`--reach-factor = -1: must be positive and finite`).
+/// (`--envelope-radius = -1: must be positive and finite (relative to the arm's length scale)`).
 fn flagged(e: Error) -> anyhow::Error {
     let message = match &e {
         Error::InvalidOption { what, value, reason } => match flag_of(what) {

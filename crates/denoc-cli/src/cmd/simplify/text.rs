@@ -3,7 +3,7 @@
 use super::options_text;
 use crate::format::{num, triple, Align, Table};
 use denoc::design::simplify::MAX_VARIATION;
-use denoc::design::{Alternative, GimTarget, Reason, SimplifyReport, Udu};
+use denoc::design::{Alternative, GimTarget, Reason, Redesign, SimplifyReport, Udu};
 use denoc::spatial::Sym3;
 use denoc::Robot;
 use std::path::Path;
@@ -183,6 +183,46 @@ fn alternative_text(robot: &Robot, model: &str, r: &SimplifyReport, a: &Alternat
     s
 }
 
+/// The envelopes the design kept its parts in.
+fn envelope_text(d: &Redesign) -> String {
+    let mut s = "\nenvelopes (where material may be added; compiled link frames):\n".to_string();
+    for (k, e) in d.envelopes.iter().enumerate() {
+        s += &format!("  link {}: {e}\n", k + 1);
+    }
+    s
+}
+
+/// The bill of materials: one row per part.
+fn bom_text(d: &Redesign) -> String {
+    let parts: Vec<_> = d.parts().collect();
+    if parts.is_empty() {
+        return "\nparts: none (no material added)\n".to_string();
+    }
+    let mut t = Table::new(&[
+        ("part", Align::Right),
+        ("link", Align::Right),
+        ("material", Align::Left),
+        ("shape", Align::Left),
+        ("size (mm)", Align::Left),
+        ("mass (kg)", Align::Right),
+        ("centre (m)", Align::Left),
+        ("axis", Align::Left),
+    ]);
+    for (i, p) in parts.iter().enumerate() {
+        t.row(vec![
+            (i + 1).to_string(),
+            (p.link + 1).to_string(),
+            p.material.to_string(),
+            p.shape().to_string(),
+            p.dimensions_mm(),
+            format!("{:.4}", p.mass),
+            triple(chop(p.position.to_array())),
+            format!("({:.3}, {:.3}, {:.3})", p.axis.x, p.axis.y, p.axis.z),
+        ]);
+    }
+    format!("\nparts ({} in all, {} kg):\n{}", parts.len(), num(parts.iter().map(|p| p.mass).sum()), t.render())
+}
+
 /// Text output.
 pub(super) fn render(
     robot: &Robot,
@@ -196,8 +236,8 @@ pub(super) fn render(
         s += "INFEASIBLE\n";
         s += &partial_text(robot, r);
         s += &format!("reason: {}\n", r.reason().unwrap_or_default());
-        if r.reasons().iter().any(|x| matches!(x, Reason::HeldByBounds { reach_factor: Some(_), .. })) {
-            s += "  (--reach-factor F sets the counter-masses' reach)\n";
+        if r.reasons().iter().any(|x| matches!(x, Reason::HeldByBounds { envelope: true, .. })) {
+            s += "  (--envelope-radius F or --envelope K:... set where material may be added)\n";
         }
         for a in r.alternatives() {
             s += &alternative_text(robot, model, r, a);
@@ -238,17 +278,9 @@ pub(super) fn render(
             sym_text(&c.inertia[0]),
             sym_text(&c.inertia[1])
         );
-        if let Some(cm) = &c.counter_masses {
-            s += &format!(
-                "  counter-masses: {} kg in total, centre {}\n",
-                num(cm.mass),
-                triple(chop(cm.centre.to_array()))
-            );
-            for p in &cm.points {
-                s += &format!("    point mass {} kg at {}\n", num(p.mass), triple(chop(p.position.to_array())));
-            }
-        }
     }
+    s += &envelope_text(d);
+    s += &bom_text(d);
     let g = &d.gim;
     s += &if r.target.gim == GimTarget::Any {
         "\nGIM, mean over the joint space (kg·m², not targeted):\n".to_string()
@@ -267,6 +299,7 @@ pub(super) fn render(
     }
     s += "\ninertia each motor sees (GIM diagonal, kg·m²):\n";
     s += &t.render();
+    s += &format!("\n{}", d.price);
     match written {
         Some(p) => s += &format!("\nwrote {p}\n"),
         None => s += "\n(no --out: model not written)\n",

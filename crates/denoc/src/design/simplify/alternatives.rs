@@ -433,7 +433,7 @@ pub(super) fn free_mode_alternative(
     pi0: &DVector<f64>,
     request: &SimplifyRequest,
 ) -> Alternative {
-    let Design { robot: new_work, exact, verification, pi } = design;
+    let Design { robot: new_work, exact, verification, pi, .. } = design;
     let moved: Vec<usize> = (0..work.dof()).filter(|&k| (0..10).any(|p| pi[10 * k + p] != pi0[10 * k + p])).collect();
     Alternative::FreeMode {
         moved,

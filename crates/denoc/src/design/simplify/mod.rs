@@ -69,6 +69,7 @@
 //! as equations), `verify` (step 4), `reasons` and `alternatives` (step 5), `outcome`.
 
 mod alternatives;
+mod build;
 pub mod options;
 mod outcome;
 mod reasons;
@@ -79,10 +80,12 @@ mod verify;
 pub use alternatives::{Alternative, LumpedResult};
 pub use outcome::{DesignMode, LinkChange, Outcome, Redesign, SimplifyReport, Udu};
 pub use reasons::{NamedLink, Reason};
-pub use request::{AlternativeRequest, GimTarget, LinkRule, Lump, SimplifyRequest, SimplifyTarget, MAX_SAMPLES};
+pub use request::{
+    AlternativeRequest, GimTarget, LinkRule, Lump, SimplifyRequest, SimplifyTarget, MAX_SAMPLES, REACH_FACTOR,
+};
 pub use verify::{verify, Verification};
 
-use super::{robot_parameters, robot_with_parameters, solve, Constraint, DesignProblem, Status};
+use super::{robot_parameters, robot_with_parameters, solve, Constraint, DesignProblem, Envelope, Part, Unbuildable};
 use crate::analysis;
 use crate::{Result, Robot};
 use nalgebra::DVector;
@@ -156,6 +159,8 @@ struct Design {
     exact: analysis::ExactBounds,
     verification: Verification,
     pi: DVector<f64>,
+    /// The parts that build the added material, per link of the target arm (gain-only).
+    parts: Vec<Vec<Part>>,
 }
 
 /// What the solver runs left for an infeasible target.
@@ -169,6 +174,11 @@ struct Evidence {
     nearest: Option<DVector<f64>>,
     /// The free mode's design when only counter-masses were allowed.
     free_alternative: Option<Design>,
+    /// Links whose added material no parts could build in the last round (gain-only).
+    unbuildable: Vec<(usize, Unbuildable)>,
+    /// The smallest growth of every envelope that makes the gain-only mode feasible, when the
+    /// envelopes hold it.
+    envelope_growth: Option<f64>,
 }
 
 /// The solver runs of both modes (module documentation, step 3).
@@ -178,9 +188,14 @@ struct Search {
     log: Vec<String>,
 }
 
+/// Rounds of the gain-only mode: solve, build the parts, and when some link's parts cannot
+/// be built, solve again with that link's added body spread out or its envelope shrunk.
+const PART_ROUNDS: usize = 8;
+
 /// Try the gain-only mode, then the free one; the first design that passes its verification
 /// is the design (a free one only with [`SimplifyRequest::allow_free`], else it is kept as an
-/// alternative).
+/// alternative). When the envelopes hold the gain-only mode, the smallest growth of every
+/// envelope that lets it through is searched for the reason.
 fn search(work: &Robot, request: &SimplifyRequest, scope: &Scope) -> Result<Search> {
     let pi0 = robot_parameters(work);
     let target_rows = rows::target_rows(work, request.target, scope)?;
@@ -188,32 +203,28 @@ fn search(work: &Robot, request: &SimplifyRequest, scope: &Scope) -> Result<Sear
     let a = rows::stack(&[&target_rows, &rule_a]);
     let b =
         DVector::from_iterator(a.nrows(), std::iter::repeat_n(0.0, target_rows.nrows()).chain(rule_b.iter().copied()));
+    let problem = DesignProblem::new(a, b, pi0.clone())?;
+    let envelopes = envelopes(work, request);
     let mut log = Vec::new();
     let mut evidence = Evidence::default();
     for mode in [DesignMode::GainOnly, DesignMode::Free] {
-        let problem = design_problem(work, request, DesignProblem::new(a.clone(), b.clone(), pi0.clone())?, mode);
-        let sol = solve(&problem, &request.solver)?;
-        log.push(format!("{mode}: {}", sol.explain()));
-        if sol.status != Status::Converged || request.allow_free || mode == DesignMode::GainOnly {
-            // the diagnostics of the runs that count for the target
-            evidence.forced_degenerate = sol.forced_degenerate();
-            evidence.blocking = sol.blocking();
-            evidence.holding = evidence.blocking.iter().flat_map(|&k| sol.links[k].active.iter().cloned()).collect();
-        }
-        if sol.status != Status::Converged {
-            evidence.nearest = Some(sol.pi_realizable.clone());
+        let solved = solve_mode(work, request, &problem, mode, &envelopes, &mut log, &mut evidence)?;
+        let Some((parts, pi)) = solved else {
+            if mode == DesignMode::GainOnly && held_by_envelopes(&evidence) {
+                evidence.envelope_growth = envelope_growth(work, request, &problem, &envelopes)?;
+            }
             continue;
-        }
-        let pi = restore_fixed(&problem, &sol.pi, &pi0);
+        };
+        let label = mode.to_string();
         let Ok(new_work) = robot_with_parameters(work, &pi) else {
-            log.push(format!("{mode}: the design does not compile as a model"));
+            log.push(format!("{label}: the design does not compile as a model"));
             continue;
         };
         let exact = analysis::exact_bounds(&new_work)?;
         let verification =
             verify::verify_with(&new_work, &exact, request.target, scope, request.samples, request.seed)?;
         if verification.passed {
-            let design = Design { robot: new_work, exact, verification, pi };
+            let design = Design { robot: new_work, exact, verification, pi, parts };
             if mode == DesignMode::Free && !request.allow_free {
                 evidence.free_alternative = Some(design);
                 return Ok(Search { found: None, evidence, log });
@@ -222,7 +233,7 @@ fn search(work: &Robot, request: &SimplifyRequest, scope: &Scope) -> Result<Sear
         }
         let v = &verification;
         log.push(format!(
-            "{mode}: verification failed (variation {:.2e}, exact {:.2e}, Coriolis {:.2e}, off-diagonal {:.2e}, \
+            "{label}: verification failed (variation {:.2e}, exact {:.2e}, Coriolis {:.2e}, off-diagonal {:.2e}, \
              gravity {:.2e}, {} problem(s))",
             v.max_variation,
             v.exact_variation,
@@ -235,23 +246,144 @@ fn search(work: &Robot, request: &SimplifyRequest, scope: &Scope) -> Result<Sear
     Ok(Search { found: None, evidence, log })
 }
 
+/// The solver runs of one mode: the parameters found and, in the gain-only mode, the parts
+/// that build them (rounds: when some link's parts cannot be built, solve again with that
+/// link's added body spread out or its envelope shrunk), or `None`.
+fn solve_mode(
+    work: &Robot,
+    request: &SimplifyRequest,
+    base: &DesignProblem,
+    mode: DesignMode,
+    envelopes: &[Envelope],
+    log: &mut Vec<String>,
+    evidence: &mut Evidence,
+) -> Result<Option<build::Built>> {
+    let pi0 = &base.pi0;
+    let mut tuning = build::Tuning::new(work.dof());
+    let rounds = if mode == DesignMode::GainOnly { PART_ROUNDS } else { 1 };
+    for round in 0..rounds {
+        let problem = design_problem(work, request, base.clone(), mode, envelopes, &tuning);
+        let sol = solve(&problem, &request.solver)?;
+        let label = if round == 0 { mode.to_string() } else { format!("{mode}, round {}", round + 1) };
+        log.push(format!("{label}: {}", sol.explain()));
+        let usable = sol.usable();
+        if !usable || request.allow_free || mode == DesignMode::GainOnly {
+            // the diagnostics of the runs that count for the target
+            evidence.forced_degenerate = sol.forced_degenerate();
+            evidence.blocking = sol.blocking();
+            evidence.holding = evidence.blocking.iter().flat_map(|&k| sol.links[k].active.iter().cloned()).collect();
+        }
+        if !usable {
+            evidence.nearest = Some(sol.pi_realizable.clone());
+            return Ok(None);
+        }
+        let pi = restore_fixed(&problem, &sol.pi, pi0);
+        if mode != DesignMode::GainOnly {
+            return Ok(Some((vec![Vec::new(); work.dof()], pi)));
+        }
+        match build::parts(work, &problem, pi0, &pi, envelopes, request) {
+            Ok(built) => {
+                evidence.unbuildable.clear();
+                return Ok(Some(built));
+            }
+            Err(failed) => {
+                log.push(format!("{label}: {}", build::explain(&failed, work)));
+                tuning.adjust(&failed, &problem, pi0, &pi, envelopes, request.material);
+                evidence.unbuildable = failed;
+            }
+        }
+    }
+    Ok(None)
+}
+
+/// The gain-only mode failed because of the envelopes: no link forced degenerate, and the
+/// envelopes hold the blocking links or the parts did not fit.
+fn held_by_envelopes(evidence: &Evidence) -> bool {
+    evidence.forced_degenerate.is_empty()
+        && (evidence.holding.contains(&Constraint::Envelope)
+            || evidence.unbuildable.iter().any(|(_, u)| matches!(u, Unbuildable::OutsideEnvelope(_))))
+}
+
+/// Largest envelope growth searched.
+pub const MAX_ENVELOPE_GROWTH: f64 = 64.0;
+
+/// The smallest factor (to 2 %) on every envelope's cross-section ([`Envelope::grown`]) with
+/// which the gain-only mode finds a design whose parts fit, or `None` up to
+/// [`MAX_ENVELOPE_GROWTH`]: doubling, then bisection in the logarithm.
+fn envelope_growth(
+    work: &Robot,
+    request: &SimplifyRequest,
+    problem: &DesignProblem,
+    envelopes: &[Envelope],
+) -> Result<Option<f64>> {
+    let fits = |g: f64| -> Result<bool> {
+        let grown: Vec<Envelope> = envelopes.iter().map(|e| e.grown(g)).collect();
+        let (mut log, mut evidence) = (Vec::new(), Evidence::default());
+        Ok(solve_mode(work, request, problem, DesignMode::GainOnly, &grown, &mut log, &mut evidence)?.is_some())
+    };
+    let (mut lo, mut hi) = (1.0, 2.0);
+    while !fits(hi)? {
+        if hi >= MAX_ENVELOPE_GROWTH {
+            return Ok(None);
+        }
+        (lo, hi) = (hi, 2.0 * hi);
+    }
+    while hi / lo > 1.02 {
+        let mid = (lo * hi).sqrt();
+        if fits(mid)? {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    Ok(Some(hi))
+}
+
+/// Every link's envelope on the arm the target is posed on: the one given for it, else the
+/// default capsule of radius `envelope_radius · L`.
+pub(super) fn envelopes(work: &Robot, request: &SimplifyRequest) -> Vec<Envelope> {
+    let mut out = match request.envelope_radius {
+        Some(relative) => Envelope::defaults(work, relative),
+        None => {
+            let length = crate::design::arm_length_scale(work);
+            let pi0 = robot_parameters(work);
+            (0..work.dof())
+                .map(|k| {
+                    let p: [f64; 10] = std::array::from_fn(|i| pi0[10 * k + i]);
+                    let own = super::LinkScale::natural(&p).map_or(0.0, |s| s.length);
+                    let radius = REACH_FACTOR * own.max(length);
+                    Envelope::Capsule { from: crate::spatial::Vec3::zero(), to: crate::spatial::Vec3::zero(), radius }
+                })
+                .collect()
+        }
+    };
+    for (k, e) in &request.envelopes {
+        if let Some(slot) = out.get_mut(*k) {
+            *slot = e.clone();
+        }
+    }
+    out
+}
+
 /// The solver's problem in one mode: each link's rule applied, and in the gain-only mode (or
-/// for links marked counter-masses-only) the link only gains material within the reach
-/// `reach_factor · max(ℓ_k, L)`.
+/// for links marked counter-masses-only) the link only gains material, inside its envelope
+/// (the inscribed ellipsoid, shrunk and with a spread floor as the rounds of parts ask).
 fn design_problem(
     work: &Robot,
     request: &SimplifyRequest,
     mut problem: DesignProblem,
     mode: DesignMode,
+    envelopes: &[Envelope],
+    tuning: &build::Tuning,
 ) -> DesignProblem {
-    let length = verify::arm_length_scale(work);
     for (k, link) in problem.links.iter_mut().enumerate() {
         link.name = work.links()[k].name.clone();
         let rule = request.links.iter().rev().find(|r| r.link == k).cloned().unwrap_or_else(|| LinkRule::new(k));
         request::apply_rule(link, &rule);
         if (mode == DesignMode::GainOnly || rule.counter_masses_only) && !rule.is_fixed() {
             link.gain_only = true;
-            link.added_reach = Some(request.reach_factor * link.scale.length.max(length));
+            link.envelope = Some(envelopes[k].inscribed_ellipsoid().scaled(tuning.shrink[k]));
+            link.added_spread = tuning.spread[k];
         }
     }
     problem
@@ -281,7 +413,7 @@ fn feasible(
     mode: DesignMode,
     design: Design,
 ) -> Result<Outcome> {
-    let Design { robot: new_work, exact, verification, pi } = design;
+    let Design { robot: new_work, exact, verification, pi, parts } = design;
     let pi0 = robot_parameters(work);
     let full_pi0 = robot_parameters(robot);
     let mut full_pi = full_pi0.clone();
@@ -291,9 +423,17 @@ fn feasible(
     let full = outcome::renamed(robot_with_parameters(robot, &full_pi)?, request.target)?;
     let gim = rows::chop(exact.gim_mean);
     let before = &original.gim_mean;
+    let price = crate::design::price(
+        robot,
+        &full,
+        &crate::design::PriceOptions { samples: request.samples, seed: request.seed, demo: true },
+    )?;
     let design = Redesign {
+        price,
         mode,
-        changes: outcome::link_changes(robot, &full, &full_pi0, &full_pi, mode),
+        changes: outcome::link_changes(robot, &full, &parts),
+        envelopes: envelopes(work, request),
+        material: request.material,
         added_mass: full.total_mass() - robot.total_mass(),
         motor_inertia: (0..work.dof()).map(|i| [before[(i, i)], gim[(i, i)]]).collect(),
         factors: Udu::factor(&gim).ok(),
@@ -320,6 +460,13 @@ fn infeasible(
         degenerate: &evidence.forced_degenerate,
         blocking: &evidence.blocking,
         holding: &evidence.holding,
+        envelopes: held_by_envelopes(&evidence).then(|| {
+            let mut links: Vec<usize> = evidence.unbuildable.iter().map(|&(k, _)| k).collect();
+            if links.is_empty() {
+                links = evidence.blocking.clone();
+            }
+            (links, evidence.envelope_growth)
+        }),
     };
     let mut reasons = reasons::reasons(work, request, parallel_axes, &blocked, &unbalanceable);
     let mut alternatives = Vec::new();

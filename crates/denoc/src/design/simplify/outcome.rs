@@ -6,10 +6,11 @@ use super::reasons::{joined, Reason};
 use super::request::{Lump, SimplifyTarget};
 use super::verify::Verification;
 use crate::design::serialize::{one_based, optional_rows, sym3, vec3};
-use crate::design::{realize, CounterMasses, PseudoInertia};
+use crate::design::{Envelope, Material, Part, Price};
+use crate::model::urdf;
 use crate::spatial::{Sym3, Vec3};
 use crate::{Error, Result, Robot};
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DMatrix;
 use serde::{Serialize, Serializer};
 use std::fmt;
 
@@ -37,7 +38,7 @@ pub use crate::linalg::Udu;
 
 /// What changed on one link.
 /// Serialized as `{link (1-based), name, mass_before, mass_after, com_before, com_after,
-/// inertia_before, inertia_after, counter_masses}`.
+/// inertia_before, inertia_after, parts}`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LinkChange {
     /// 0-based link index.
@@ -50,9 +51,9 @@ pub struct LinkChange {
     pub com: [Vec3; 2],
     /// Inertia about the mass centre before and after (kg·m², compiled link frame).
     pub inertia: [Sym3; 2],
-    /// The added material as counter-masses (gain-only designs; `None` when nothing was
+    /// The parts that build the added material (gain-only designs; empty when nothing was
     /// added or material was also moved).
-    pub counter_masses: Option<CounterMasses>,
+    pub parts: Vec<Part>,
 }
 
 impl Serialize for LinkChange {
@@ -72,7 +73,7 @@ impl Serialize for LinkChange {
             inertia_before: &'a Sym3,
             #[serde(serialize_with = "sym3")]
             inertia_after: &'a Sym3,
-            counter_masses: Option<&'a CounterMasses>,
+            parts: &'a [Part],
         }
         Shown {
             link: self.link,
@@ -83,7 +84,7 @@ impl Serialize for LinkChange {
             com_after: &self.com[1],
             inertia_before: &self.inertia[0],
             inertia_after: &self.inertia[1],
-            counter_masses: self.counter_masses.as_ref(),
+            parts: &self.parts,
         }
         .serialize(s)
     }
@@ -111,6 +112,71 @@ pub struct Redesign {
     /// Per joint of the target arm, the inertia its motor sees: the GIM diagonal, before (mean
     /// over the joint space) and after.
     pub motor_inertia: Vec<[f64; 2]>,
+    /// Each link's envelope (links of the target arm), compiled link frames.
+    pub envelopes: Vec<Envelope>,
+    /// The counterweights' material.
+    pub material: Material,
+    /// What the design costs the motors, against the original arm (full arms; the
+    /// verification's samples and seed).
+    pub price: Price,
+}
+
+impl Redesign {
+    /// Every part, link by link (the bill of materials).
+    ///
+    /// ```
+    /// use denoc::design::{simplify, SimplifyRequest, SimplifyTarget};
+    /// let robot = denoc::model::bundled("planar-2r").unwrap();
+    /// let design = simplify(&robot, &SimplifyRequest::new(SimplifyTarget::CONSTANT)).unwrap().design().unwrap().clone();
+    /// let mass: f64 = design.parts().map(|p| p.mass).sum();
+    /// assert!((mass - design.added_mass).abs() < 1e-9 * design.added_mass);
+    /// ```
+    pub fn parts(&self) -> impl Iterator<Item = &Part> {
+        self.changes.iter().flat_map(|c| c.parts.iter())
+    }
+    /// The redesigned arm as URDF: the original links with every part fixed to its link as a
+    /// child link (`LINK_counterweight_N`, visual and collision geometry, its own inertial),
+    /// so that a URDF viewer shows the parts and a reader that lumps fixed links gets the
+    /// designed dynamics; without parts (free mode, nothing added), [`urdf::to_string`] of
+    /// [`Redesign::robot`]. `original` is the arm given to [`super::simplify`].
+    ///
+    /// # Errors
+    /// [`Error::DimensionMismatch`] when `original` is not the arm of the design (another
+    /// number of joints).
+    ///
+    /// ```
+    /// use denoc::design::{simplify, SimplifyRequest, SimplifyTarget};
+    /// use denoc::model::urdf;
+    /// let robot = denoc::model::bundled("planar-2r").unwrap();
+    /// let design = simplify(&robot, &SimplifyRequest::new(SimplifyTarget::CONSTANT)).unwrap().design().unwrap().clone();
+    /// let text = design.to_urdf(&robot).unwrap();
+    /// assert!(text.contains("link2_counterweight_1") && text.contains("<box size="));
+    /// let back = denoc::Robot::new(urdf::parse_str(&text, "planar-2r-constant.urdf", None).unwrap()).unwrap();
+    /// let (a, b) = (&back.links()[1].inertial, &design.robot.links()[1].inertial);
+    /// assert!((a.mass - b.mass).abs() < 1e-12 * b.mass && (&a.com - &b.com).norm() < 1e-12);
+    /// ```
+    pub fn to_urdf(&self, original: &Robot) -> Result<String> {
+        if original.dof() != self.robot.dof() {
+            return Err(Error::DimensionMismatch {
+                what: "joints of the original arm of the design".into(),
+                expected: self.robot.dof(),
+                found: original.dof(),
+            });
+        }
+        if self.mode == DesignMode::Free || self.parts().next().is_none() {
+            return Ok(urdf::to_string(&self.robot));
+        }
+        let mut spec = original.to_spec();
+        spec.name = self.robot.name().to_string();
+        let base = Robot::new(spec)?;
+        let mut attachments = Vec::new();
+        for c in &self.changes {
+            for (i, p) in c.parts.iter().enumerate() {
+                attachments.push(p.attachment(format!("{}_counterweight_{}", c.name, i + 1)));
+            }
+        }
+        Ok(urdf::to_string_with(&base, &attachments))
+    }
 }
 
 /// Whether the target was met, with what belongs to each case.
@@ -277,6 +343,13 @@ impl Serialize for SimplifyReport {
             after: f64,
         }
         #[derive(Serialize)]
+        struct ShownEnvelope<'a> {
+            #[serde(serialize_with = "one_based")]
+            link: usize,
+            #[serde(flatten)]
+            envelope: &'a Envelope,
+        }
+        #[derive(Serialize)]
         struct Shown<'a> {
             target: SimplifyTarget,
             feasible: bool,
@@ -287,6 +360,11 @@ impl Serialize for SimplifyReport {
             gim: Option<DMatrix<f64>>,
             max_variation: Option<f64>,
             changes: &'a [LinkChange],
+            parts: Vec<&'a Part>,
+            envelopes: Vec<ShownEnvelope<'a>>,
+            frame: &'static str,
+            material: Option<Material>,
+            price: Option<&'a Price>,
             model: &'a str,
             #[serde(serialize_with = "one_based")]
             joints: Vec<usize>,
@@ -313,6 +391,13 @@ impl Serialize for SimplifyReport {
             gim: d.map(|d| d.gim.clone()),
             max_variation: d.map(|d| d.verification.max_variation),
             changes: d.map_or(&[], |d| &d.changes),
+            parts: d.map_or(vec![], |d| d.parts().collect()),
+            envelopes: d.map_or(vec![], |d| {
+                d.envelopes.iter().enumerate().map(|(k, e)| ShownEnvelope { link: k, envelope: e }).collect()
+            }),
+            frame: "compiled link frames (origin on the joint axis, z along it; denoc info)",
+            material: d.map(|d| d.material),
+            price: d.map(|d| &d.price),
             model: &self.model,
             joints: self.joints.clone(),
             elements: self.elements.clone(),
@@ -341,34 +426,18 @@ pub(super) fn renamed(robot: Robot, target: SimplifyTarget) -> Result<Robot> {
     Robot::new(spec)
 }
 
-/// The change table.
-pub(super) fn link_changes(
-    before: &Robot,
-    after: &Robot,
-    pi0: &DVector<f64>,
-    pi: &DVector<f64>,
-    mode: DesignMode,
-) -> Vec<LinkChange> {
+/// The change table; `parts[k]` are link k's parts (links past the list: none).
+pub(super) fn link_changes(before: &Robot, after: &Robot, parts: &[Vec<Part>]) -> Vec<LinkChange> {
     (0..before.dof())
         .map(|k| {
             let (b, a) = (&before.links()[k].inertial, &after.links()[k].inertial);
-            let counter_masses = if mode == DesignMode::GainOnly {
-                let block = |v: &DVector<f64>| -> [f64; 10] { std::array::from_fn(|i| v[10 * k + i]) };
-                let delta = PseudoInertia::from_matrix(
-                    &(PseudoInertia::from_parameters(&block(pi)).matrix()
-                        - PseudoInertia::from_parameters(&block(pi0)).matrix()),
-                );
-                realize(&delta).ok().filter(|c| c.mass > 1e-9 * b.mass)
-            } else {
-                None
-            };
             LinkChange {
                 link: k,
                 name: before.links()[k].name.clone(),
                 mass: [b.mass, a.mass],
                 com: [b.com.clone(), a.com.clone()],
                 inertia: [b.inertia.clone(), a.inertia.clone()],
-                counter_masses,
+                parts: parts.get(k).cloned().unwrap_or_default(),
             }
         })
         .collect()

@@ -70,10 +70,20 @@ pub enum Reason {
     },
     /// Bounds of the request hold the blocking links.
     HeldByBounds {
-        /// The counter-masses' reach holds them: the reach factor used.
-        reach_factor: Option<f64>,
+        /// The envelopes of the added material hold them.
+        envelope: bool,
         /// The largest added mass holds them.
         max_added_mass: bool,
+    },
+    /// The envelopes are too small: the target needs material outside them, or the parts
+    /// that build it stick out.
+    EnvelopesTooSmall {
+        /// The links whose envelopes hold the design (0-based, named).
+        links: Vec<NamedLink>,
+        /// The smallest factor on every envelope's cross-section (capsule radius, box about
+        /// its centre) that makes the target feasible, to 2 %; `None` when none up to
+        /// [`super::MAX_ENVELOPE_GROWTH`] does.
+        growth: Option<f64>,
     },
     /// The targeted elements that still vary at the nearest realizable design (row ≥ column).
     StillVarying {
@@ -134,18 +144,29 @@ impl fmt::Display for Reason {
                 "no physically realizable mass distribution meeting the {target} target was found within the \
                  allowed changes and bounds"
             ),
-            Reason::HeldByBounds { reach_factor, max_added_mass } => {
+            Reason::HeldByBounds { envelope, max_added_mass } => {
                 let mut hints = Vec::new();
-                if let Some(r) = reach_factor {
-                    hints.push(format!(
-                        "the counter-masses' reach (reach factor {r}) holds the blocking links: a larger reach \
-                         factor may do"
-                    ));
+                if *envelope {
+                    hints.push(
+                        "the envelopes of the added material hold the blocking links: larger envelopes may do"
+                            .to_string(),
+                    );
                 }
                 if *max_added_mass {
                     hints.push("the largest added mass holds the blocking links".to_string());
                 }
                 f.write_str(&hints.join("; "))
+            }
+            Reason::EnvelopesTooSmall { links, growth } => {
+                write!(f, "the envelopes of {} are too small for the material the target needs", names(links))?;
+                match growth {
+                    Some(g) => write!(
+                        f,
+                        "; growing every envelope's cross-section {g:.2}x (--envelope-radius, or --envelope per link) \
+                         makes it feasible"
+                    ),
+                    None => write!(f, "; no growth up to {}x makes it feasible", super::MAX_ENVELOPE_GROWTH),
+                }
             }
             Reason::StillVarying { elements } => {
                 let list: Vec<String> = elements.iter().map(|(r, c)| format!("i{}{}", r + 1, c + 1)).collect();
@@ -161,6 +182,9 @@ pub(super) struct Blocked<'a> {
     pub(super) degenerate: &'a [usize],
     pub(super) blocking: &'a [usize],
     pub(super) holding: &'a [Constraint],
+    /// The links whose envelopes hold the gain-only design, and the growth that frees it
+    /// (when the envelopes hold it).
+    pub(super) envelopes: Option<(Vec<usize>, Option<f64>)>,
 }
 
 /// The reasons of an infeasible target, most specific first: parallel axes (decoupled),
@@ -191,14 +215,17 @@ pub(super) fn reasons(
     if out.is_empty() {
         out.push(Reason::NotFound { target });
     }
-    // which bound holds the blocking links, when one of the user's (or the default reach) does
+    // which bound holds the blocking links, when one of the user's (or the default envelopes) does
     if blocked.degenerate.is_empty() && !blocked.blocking.is_empty() {
         let held = |c: Constraint| blocked.holding.contains(&c);
-        let reach_factor = held(Constraint::AddedReach).then_some(request.reach_factor);
+        let envelope = held(Constraint::Envelope) && blocked.envelopes.is_none();
         let max_added_mass = held(Constraint::MaxAddedMass);
-        if reach_factor.is_some() || max_added_mass {
-            out.push(Reason::HeldByBounds { reach_factor, max_added_mass });
+        if envelope || max_added_mass {
+            out.push(Reason::HeldByBounds { envelope, max_added_mass });
         }
+    }
+    if let Some((links, growth)) = &blocked.envelopes {
+        out.push(Reason::EnvelopesTooSmall { links: named(links), growth: *growth });
     }
     out
 }
@@ -249,8 +276,8 @@ mod tests {
         assert!(r.to_string().contains("composite inertia of link 3 about axis 3"), "{r}");
         let j = serde_json::to_value(&r).unwrap();
         assert_eq!(j, serde_json::json!({"kind": "parallel_axes", "joints": [2, 3], "links": [3, 3]}));
-        let held = Reason::HeldByBounds { reach_factor: Some(1.5), max_added_mass: false };
-        assert!(held.to_string().contains("reach factor 1.5"), "{held}");
+        let held = Reason::HeldByBounds { envelope: true, max_added_mass: false };
+        assert!(held.to_string().contains("envelopes"), "{held}");
         assert!(!held.to_string().contains("--"), "no command-line flag in the library: {held}");
         let varying = Reason::StillVarying { elements: vec![(0, 0), (3, 0)] };
         assert!(varying.to_string().ends_with("design: i11, i41"), "{varying}");

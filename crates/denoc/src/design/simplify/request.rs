@@ -1,10 +1,14 @@
 //! What [`super::simplify`] is asked: the target, the partial target (joints, elements, a
 //! lumped payload), the per-link rules, the sampling, and the checks of all of them.
 
-use super::super::{ComEllipsoid, LinkOptions, SolverOptions};
+use super::super::{ComEllipsoid, Envelope, LinkOptions, Material, PartShape, SolverOptions};
 use crate::{Error, Result, Robot};
 use serde::{Serialize, Serializer};
 use std::fmt;
+
+/// The radius of the default envelope spheres, as a multiple of `max(ℓ_k, L)`
+/// ([`SimplifyRequest::envelope_radius`]).
+pub const REACH_FACTOR: f64 = 1.5;
 
 /// The largest number of verification samples [`super::simplify`] accepts: each costs a GIM
 /// (and every fifth a Coriolis matrix) per verified design, so a million keeps a run on a
@@ -230,9 +234,18 @@ pub struct SimplifyRequest {
     pub samples: usize,
     /// Seed of every random sample.
     pub seed: u64,
-    /// Reach of the counter-masses in the gain-only mode, as a multiple of
-    /// `max(link size, arm length scale)` (module documentation).
-    pub reach_factor: f64,
+    /// The default envelopes: `None` (the default) for the sphere about each link's joint
+    /// origin of radius [`REACH_FACTOR`]` · max(ℓ_k, L)` (ℓ_k the link's natural size, L the
+    /// arm's length scale); `Some(F)` for capsules around the links' segments of radius `F · L`
+    /// ([`crate::design::envelope`]; [`crate::design::DEFAULT_ENVELOPE_RADIUS`] is the suggested F).
+    pub envelope_radius: Option<f64>,
+    /// Envelopes given per link (0-based link, envelope in its compiled frame), replacing the
+    /// default capsule; the last one given for a link counts.
+    pub envelopes: Vec<(usize, Envelope)>,
+    /// Material of the counterweights (default steel).
+    pub material: Material,
+    /// Shape of the counterweights (default blocks).
+    pub shape: PartShape,
     /// Accept the free mode (mass centres and inertias moved, material possibly removed) when
     /// counter-masses alone fail. Off by default (links only gain material); the free design is
     /// then offered as an alternative.
@@ -242,8 +255,8 @@ pub struct SimplifyRequest {
 }
 
 impl SimplifyRequest {
-    /// The defaults for a target: whole arm, no rules, 1000 samples, seed 1, reach factor 1.5,
-    /// counter-masses only (no free fallback).
+    /// The defaults for a target: whole arm, no rules, 1000 samples, seed 1, the default
+    /// capsule envelopes, steel blocks, counter-masses only (no free fallback).
     ///
     /// ```
     /// use denoc::design::{SimplifyRequest, SimplifyTarget};
@@ -259,13 +272,16 @@ impl SimplifyRequest {
             links: Vec::new(),
             samples: 1000,
             seed: 1,
-            reach_factor: 1.5,
+            envelope_radius: None,
+            envelopes: Vec::new(),
+            material: Material::Steel,
+            shape: PartShape::Block,
             allow_free: false,
             solver: SolverOptions::default(),
         }
     }
 
-    /// The checks that need no arm: samples and reach factor.
+    /// The checks that need no arm: samples and envelopes.
     pub(super) fn check(&self) -> Result<()> {
         if self.samples == 0 {
             return Err(Error::InvalidOption {
@@ -283,12 +299,15 @@ impl SimplifyRequest {
                 hint: None,
             });
         }
-        if !(self.reach_factor > 0.0 && self.reach_factor.is_finite()) {
+        if let Some(r) = self.envelope_radius.filter(|r| !(*r > 0.0 && r.is_finite())) {
             return Err(Error::InvalidOption {
-                what: "reach factor".into(),
-                value: self.reach_factor.to_string(),
-                reason: "must be positive and finite".into(),
+                what: "envelope radius".into(),
+                value: r.to_string(),
+                reason: "must be positive and finite (relative to the arm's length scale)".into(),
             });
+        }
+        for (k, e) in &self.envelopes {
+            check_envelope(*k, e)?;
         }
         Ok(())
     }
@@ -467,4 +486,28 @@ pub(super) fn apply_rule(link: &mut LinkOptions, rule: &LinkRule) {
     if let Some(w) = rule.weight {
         link.weight = w;
     }
+}
+
+/// An envelope given for link `k` (0-based): finite, a positive radius, a box with lower ≤ upper.
+fn check_envelope(k: usize, e: &Envelope) -> Result<()> {
+    let bad = |value: String, reason: &str| {
+        Err(Error::InvalidOption { what: format!("envelope of link {}", k + 1), value, reason: reason.into() })
+    };
+    match e {
+        Envelope::Capsule { from, to, radius } => {
+            if !(from.is_finite() && to.is_finite()) {
+                return bad(format!("{e}"), "the segment's ends must be finite");
+            }
+            if !(*radius > 0.0 && radius.is_finite()) {
+                return bad(format!("radius {radius} m"), "must be positive and finite");
+            }
+        }
+        Envelope::Box { min, max } => {
+            let (lo, hi) = (min.to_array(), max.to_array());
+            if !(min.is_finite() && max.is_finite() && (0..3).all(|i| lo[i] < hi[i])) {
+                return bad(format!("{e}"), "the bounds must be finite with lower < upper on every axis");
+            }
+        }
+    }
+    Ok(())
 }

@@ -76,7 +76,7 @@ pub(super) fn verify_with(
     let (joints, pairs) = (&scope.joints, &scope.pairs);
     let scale = scope.scale(mean);
     let gim_target = target.gim != GimTarget::Any;
-    let weight_scale = robot.gravity().norm() * robot.total_mass() * arm_length_scale(robot);
+    let weight_scale = robot.gravity().norm() * robot.total_mass() * crate::design::arm_length_scale(robot);
     let relative_gravity = |g: f64| if weight_scale > 0.0 { g / weight_scale } else { g };
     let mut sampler = ConfigurationSampler::new(robot, JointSpace::FullTurn, seed ^ 0x5eed);
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5eed ^ 0x1);
@@ -149,17 +149,4 @@ pub(super) fn verify_with(
         problems,
         passed,
     })
-}
-
-/// The arm's length scale: distances between consecutive joint origins plus twice the last
-/// link's mass-centre distance from its joint (roughly the reach), or 1 m for a point arm.
-pub(super) fn arm_length_scale(robot: &Robot) -> f64 {
-    let joints: f64 = robot.joints().iter().skip(1).map(|j| j.placement.translation.norm()).sum();
-    let tip = robot.links().last().map(|l| 2.0 * l.inertial.com.norm()).unwrap_or(0.0);
-    let l = joints + tip;
-    if l > 0.0 && l.is_finite() {
-        l
-    } else {
-        1.0
-    }
 }

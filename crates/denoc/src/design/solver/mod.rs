@@ -12,7 +12,7 @@
 //! where Kₖ is the link's convex set: realizable with a margin (`Jₖ − Eₖ ⪰ 0`, [`Margin`]),
 //! optionally only gaining material (`Jₖ − J₀ₖ ⪰ 0`), mass-centre box, mass-centre ellipsoid
 //! (as an inscribed polytope, conservative by the factor [`ComEllipsoid::INSCRIBED_RADIUS`]),
-//! maximum added mass and reach of the added material (half-spaces), and chosen parameters held
+//! maximum added mass and the envelope of the added material (half-spaces), and chosen parameters held
 //! fixed (extra rows of the affine set).
 //!
 //! # Metric
@@ -181,8 +181,8 @@ pub enum Constraint {
     ComEllipsoid,
     /// `m − m₀ ≤ Δ`.
     MaxAddedMass,
-    /// `tr(Σ − Σ₀) ≤ R² (m − m₀)`.
-    AddedReach,
+    /// `tr((J − J₀) Q_E) ≥ 0`: the added material inside the link's envelope.
+    Envelope,
 }
 
 impl fmt::Display for Constraint {
@@ -195,7 +195,7 @@ impl fmt::Display for Constraint {
             }
             Constraint::ComEllipsoid => f.write_str("mass-centre ellipsoid"),
             Constraint::MaxAddedMass => f.write_str("maximum added mass"),
-            Constraint::AddedReach => f.write_str("reach of the added material"),
+            Constraint::Envelope => f.write_str("envelope of the added material"),
         }
     }
 }
@@ -263,6 +263,19 @@ impl Solution {
     /// Parameters of link k in `pi`.
     pub fn link(&self, k: usize) -> LinkParameters {
         block(&self.pi, k)
+    }
+    /// A design to use: converged, or stopped by the cycle cap with the targets and every
+    /// link's constraints met to the tolerance (a feasible point whose optimality is not
+    /// certified: the per-link projections kept trading steps below the stopping rules'
+    /// reach, as with a gain-only link pressed against its envelope).
+    pub fn usable(&self) -> bool {
+        match self.status {
+            Status::Converged => true,
+            Status::IterationLimit => {
+                self.gap <= self.tolerance && self.links.iter().all(|l| l.violation <= PIN_FACTOR * self.tolerance)
+            }
+            _ => false,
+        }
     }
     /// 0-based indices of the links reported as forced degenerate.
     pub fn forced_degenerate(&self) -> Vec<usize> {

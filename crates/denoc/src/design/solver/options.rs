@@ -1,6 +1,7 @@
 //! The design problem and the per-link options of the solver, with their checks.
 
-use super::super::pseudo_inertia::sorted_eigenvalues;
+use super::super::envelope::Ellipsoid;
+use super::super::pseudo_inertia::{sorted_eigenvalues, PseudoInertia};
 use super::{block, Constraint, LinkParameters, DEFAULT_MARGIN};
 use crate::{Error, Result};
 use nalgebra::{DMatrix, DVector, Matrix4};
@@ -68,9 +69,9 @@ pub struct LinkOptions {
     /// Parameters held at their original value, in [`LinkParameters`] order.
     pub fixed: [bool; 10],
     /// Only add material: `J − J₀ ⪰ 0`, the change is itself a body (buildable as
-    /// counter-masses, [`crate::design::realize`]). Combine with [`LinkOptions::added_reach`]: without
-    /// it the nearest change may add inertia but no mass (cheapest in the metric), which no
-    /// counter-mass can build.
+    /// parts, [`crate::design::parts`]). Combine with [`LinkOptions::envelope`]: without it
+    /// the nearest change may add inertia but no mass (cheapest in the metric), which nothing
+    /// can build.
     pub gain_only: bool,
     /// Box `[[x_lo, x_hi], [y_lo, y_hi], [z_lo, z_hi]]` (m, link frame) for the link's mass
     /// centre: `lo·m ≤ h ≤ hi·m` per axis (exact since the margin keeps m > 0).
@@ -81,10 +82,14 @@ pub struct LinkOptions {
     pub com_ellipsoid: Option<ComEllipsoid>,
     /// Largest mass increase (kg): `m − m₀ ≤ Δ`.
     pub max_added_mass: Option<f64>,
-    /// Largest RMS distance R (m) of the added material from the link origin:
-    /// `tr(Σ − Σ₀) ≤ R² (m − m₀)`. With `gain_only` it bounds where counter-masses may go
-    /// and excludes "inertia without mass", which cannot be built.
-    pub added_reach: Option<f64>,
+    /// The region (link frame) that must hold the added material: `tr((J − J₀) Q_E) ≥ 0`
+    /// ([`crate::design::envelope`]; exact for the added body of a gain-only link, J − J₀ ⪰ 0).
+    /// It bounds where material may go and excludes "inertia without mass".
+    pub envelope: Option<Ellipsoid>,
+    /// Smallest central second moment of the added body in every direction (kg·m²), for a
+    /// gain-only link: `J − J₀ ⪰ diag(f, f, f, 0)`, so that solid parts can build it
+    /// ([`crate::design::spread_floor`]). 0 by default.
+    pub added_spread: f64,
 }
 
 impl LinkOptions {
@@ -101,7 +106,8 @@ impl LinkOptions {
             com_box: None,
             com_ellipsoid: None,
             max_added_mass: None,
-            added_reach: None,
+            envelope: None,
+            added_spread: 0.0,
         }
     }
     /// Hold the mass fixed.
@@ -381,10 +387,17 @@ pub(super) fn check_link(k: usize, o: &LinkOptions) -> Result<()> {
             return bad("max_added_mass", format!("{dm} kg"), "must be zero or positive and finite");
         }
     }
-    if let Some(r) = o.added_reach {
-        if !positive(r) {
-            return bad("added_reach", format!("{r} m"), "must be positive and finite");
+    if let Some(e) = &o.envelope {
+        if !e.centre.is_finite() || !e.semi_axes.iter().all(|&a| positive(a)) || e.axes.iter().any(|x| !x.is_finite()) {
+            return bad(
+                "envelope",
+                format!("centre {:?} m, semi-axes {:?} m", e.centre.to_array(), e.semi_axes),
+                "the centre must be finite and the semi-axes positive and finite",
+            );
         }
+    }
+    if !(o.added_spread >= 0.0 && o.added_spread.is_finite()) {
+        return bad("added_spread", format!("{} kg·m²", o.added_spread), "must be zero or positive and finite");
     }
     Ok(())
 }
@@ -420,11 +433,17 @@ pub(super) fn half_spaces_in_pi(o: &LinkOptions, p0: &LinkParameters) -> Vec<(Co
         a[0] = 1.0;
         out.push((Constraint::MaxAddedMass, a, p0[0] + dm));
     }
-    if let Some(r) = o.added_reach {
-        // tr Σ = ½ tr I:  ½ tr(I − I₀) − R²(m − m₀) ≤ 0
-        let r2 = r * r;
-        let a = [-r2, 0.0, 0.0, 0.0, 0.5, 0.5, 0.5, 0.0, 0.0, 0.0];
-        out.push((Constraint::AddedReach, a, 0.5 * (p0[4] + p0[5] + p0[6]) - r2 * p0[0]));
+    if let Some(e) = &o.envelope {
+        // tr((J − J₀) Q) ≥ 0:  −tr(J(π) Q) ≤ −tr(J₀ Q), J linear in π
+        let q = e.q_matrix();
+        let value = |p: &LinkParameters| (PseudoInertia::from_parameters(p).matrix() * q).trace();
+        let mut a = [0.0; 10];
+        for (i, ai) in a.iter_mut().enumerate() {
+            let mut unit = [0.0; 10];
+            unit[i] = 1.0;
+            *ai = -value(&unit);
+        }
+        out.push((Constraint::Envelope, a, -value(p0)));
     }
     out
 }

@@ -249,7 +249,9 @@ impl Setup {
             let floor = maps[k].scale(&e);
             let guarded = floor + Matrix4::identity() * guard;
             let x0_k = mat_of(&maps[k].x_of(&p0));
-            let gain = o.gain_only.then_some(x0_k);
+            let spread =
+                Matrix4::from_diagonal(&nalgebra::Vector4::new(o.added_spread, o.added_spread, o.added_spread, 0.0));
+            let gain = o.gain_only.then(|| x0_k + maps[k].scale(&spread));
             if let Some(g) = gain {
                 sets.push(LinkSet { link: k, kind: SetKind::Cone { floor: g } });
             }

@@ -1,7 +1,7 @@
 //! Writing a robot as URDF ([`to_string`]; the rules are in the [module documentation](super)).
 
 use crate::model::Robot;
-use crate::spatial::JointKind;
+use crate::spatial::{JointKind, Mat3, Vec3};
 use crate::text::{round_trip, xml_escape};
 use std::fmt::Write as _;
 
@@ -18,6 +18,60 @@ use std::fmt::Write as _;
 /// assert_eq!(back.links()[2].inertial, robot.links()[2].inertial);
 /// ```
 pub fn to_string(robot: &Robot) -> String {
+    to_string_with(robot, &[])
+}
+
+/// The shape of an [`Attachment`] (its visual and collision geometry).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Geometry {
+    /// A box of these edges along the attachment frame's x, y, z (m).
+    Box([f64; 3]),
+    /// A cylinder along the attachment frame's z (m).
+    Cylinder {
+        /// Radius (m).
+        radius: f64,
+        /// Length (m).
+        length: f64,
+    },
+}
+
+/// A rigid part fixed to a moving link, written as a child link on a `fixed` joint with its
+/// inertial, visual and collision elements (a URDF reader lumps it into the link: the
+/// dynamics are those of the link with the part).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Attachment {
+    /// The link it is fixed to (0-based).
+    pub link: usize,
+    /// Its name (unique in the file).
+    pub name: String,
+    /// Mass (kg).
+    pub mass: f64,
+    /// Its frame in the link's (compiled) frame: origin at its mass centre.
+    pub position: Vec3,
+    /// Its frame's orientation in the link's frame.
+    pub rotation: Mat3,
+    /// Its principal inertia about its mass centre, along its frame's x, y, z (kg·m²).
+    pub inertia: [f64; 3],
+    /// Shape.
+    pub geometry: Geometry,
+}
+
+/// [`to_string`] with parts fixed to the links ([`Attachment`]), each after its link.
+///
+/// ```
+/// use denoc::model::urdf::{self, Attachment, Geometry};
+/// use denoc::spatial::{Mat3, Vec3};
+/// let robot = denoc::model::bundled("planar-2r").unwrap();
+/// let block = Attachment {
+///     link: 1, name: "weight".into(), mass: 2.0, position: Vec3::new(-0.1, 0.0, 0.0),
+///     rotation: Mat3::identity(), inertia: [1e-3, 1e-3, 1e-3], geometry: Geometry::Box([0.05, 0.05, 0.1]),
+/// };
+/// let text = urdf::to_string_with(&robot, &[block]);
+/// let back = denoc::Robot::new(urdf::parse_str(&text, "with-part.urdf", None).unwrap()).unwrap();
+/// assert_eq!(back.dof(), 2);
+/// assert!((back.links()[1].inertial.mass - 3.5).abs() < 1e-12); // 1.5 kg link + 2 kg part
+/// ```
+pub fn to_string_with(robot: &Robot, attachments: &[Attachment]) -> String {
     let base = if robot.links().iter().any(|l| l.name == robot.base()) {
         format!("{}_fixed", robot.base())
     } else {
@@ -73,6 +127,9 @@ pub fn to_string(robot: &Robot) -> String {
         let _ = writeln!(out, "    </inertial>");
         let _ = writeln!(out, "  </link>");
         parent = link.name.clone();
+        for a in attachments.iter().filter(|a| robot.links().get(a.link).is_some_and(|l| l.name == link.name)) {
+            write_attachment(&mut out, &link.name, a);
+        }
     }
     let _ = writeln!(out, "</robot>");
     out
@@ -81,4 +138,34 @@ pub fn to_string(robot: &Robot) -> String {
 /// Three numbers in shortest round-trip form, space separated.
 fn triple(v: &[f64; 3]) -> String {
     format!("{} {} {}", round_trip(v[0]), round_trip(v[1]), round_trip(v[2]))
+}
+
+fn write_attachment(out: &mut String, parent: &str, a: &Attachment) {
+    let name = xml_escape(&a.name);
+    let _ = writeln!(out, "  <joint name=\"{name}_mount\" type=\"fixed\">");
+    let _ = writeln!(out, "    <parent link=\"{}\"/>", xml_escape(parent));
+    let _ = writeln!(out, "    <child link=\"{name}\"/>");
+    let rpy = a.rotation.to_rpy();
+    let _ = writeln!(out, "    <origin xyz=\"{}\" rpy=\"{}\"/>", triple(&a.position.to_array()), triple(&rpy));
+    let _ = writeln!(out, "  </joint>");
+    let geometry = match a.geometry {
+        Geometry::Box([x, y, z]) => format!("<box size=\"{}\"/>", triple(&[x, y, z])),
+        Geometry::Cylinder { radius, length } => {
+            format!("<cylinder radius=\"{}\" length=\"{}\"/>", round_trip(radius), round_trip(length))
+        }
+    };
+    let [ixx, iyy, izz] = a.inertia.map(round_trip);
+    let _ = writeln!(out, "  <link name=\"{name}\">");
+    let _ = writeln!(out, "    <inertial>");
+    let _ = writeln!(out, "      <origin xyz=\"0 0 0\" rpy=\"0 0 0\"/>");
+    let _ = writeln!(out, "      <mass value=\"{}\"/>", round_trip(a.mass));
+    let _ = writeln!(out, "      <inertia ixx=\"{ixx}\" ixy=\"0\" ixz=\"0\" iyy=\"{iyy}\" iyz=\"0\" izz=\"{izz}\"/>");
+    let _ = writeln!(out, "    </inertial>");
+    for element in ["visual", "collision"] {
+        let _ = writeln!(out, "    <{element}>");
+        let _ = writeln!(out, "      <origin xyz=\"0 0 0\" rpy=\"0 0 0\"/>");
+        let _ = writeln!(out, "      <geometry>{geometry}</geometry>");
+        let _ = writeln!(out, "    </{element}>");
+    }
+    let _ = writeln!(out, "  </link>");
 }

@@ -2,8 +2,8 @@
 //! [`SimplifyRequest`]; [`options_text`], the flags of an alternative's request.
 
 use super::super::request::{AlternativeRequest, LinkRule, Lump, SimplifyRequest, SimplifyTarget};
-use super::{ElementList, Freedom, JointList, LumpAt, LumpRange, MaxAddedMass, PerLink};
-use crate::design::ComEllipsoid;
+use super::{ElementList, EnvelopeArg, Freedom, JointList, LumpAt, LumpRange, MaxAddedMass, PerLink};
+use crate::design::{ComEllipsoid, Envelope, Material, PartShape};
 use crate::{Error, Robot};
 use std::collections::BTreeMap;
 
@@ -53,8 +53,15 @@ pub struct SimplifyOptions {
     pub counter_masses_only: bool,
     /// Accept the free mode when counter-masses alone fail.
     pub free: bool,
-    /// The counter-masses' reach factor.
-    pub reach_factor: f64,
+    /// Capsule envelopes of this radius relative to the arm's length scale, instead of the
+    /// default spheres ([`SimplifyRequest::envelope_radius`]).
+    pub envelope_radius: Option<f64>,
+    /// Envelopes per link.
+    pub envelope: Vec<PerLink<EnvelopeArg>>,
+    /// The counterweights' material.
+    pub material: Material,
+    /// The counterweights' shape.
+    pub shape: PartShape,
     /// Random configurations of the verification.
     pub samples: usize,
     /// Seed of every random sample.
@@ -77,7 +84,10 @@ impl Default for SimplifyOptions {
             weight: Vec::new(),
             counter_masses_only: false,
             free: false,
-            reach_factor: r.reach_factor,
+            envelope_radius: r.envelope_radius,
+            envelope: Vec::new(),
+            material: r.material,
+            shape: r.shape,
             samples: r.samples,
             seed: r.seed,
         }
@@ -90,7 +100,7 @@ fn refuse(option: &'static str, value: impl ToString, reason: String) -> OptionE
 
 impl SimplifyOptions {
     /// The library request of these options for `target` on `robot` (0-based from here on).
-    /// The numbers (samples, reach factor) are checked by [`crate::design::simplify()`].
+    /// The numbers (samples, envelopes) are checked by [`crate::design::simplify()`].
     ///
     /// # Errors
     /// A lump that does not end at the last joint, `lump_at` of the wrong length or without
@@ -140,7 +150,33 @@ impl SimplifyOptions {
         req.samples = self.samples;
         req.seed = self.seed;
         req.allow_free = self.free;
-        req.reach_factor = self.reach_factor;
+        req.envelope_radius = self.envelope_radius;
+        req.material = self.material;
+        req.shape = self.shape;
+        for e in &self.envelope {
+            if e.link > posed {
+                return Err(refuse(
+                    "envelope",
+                    &e.text,
+                    format!("link {} does not exist: {}", e.link, posed_on("link")),
+                ));
+            }
+            let k = e.link - 1;
+            let envelope = match &e.value {
+                EnvelopeArg::Radius(r) => match Envelope::capsule(robot, k, *r) {
+                    // the default capsule of the arm the target is posed on (the lumped arm's last link ends at its
+                    // mass centre)
+                    c if self.lump.is_none() || k + 1 < posed => c,
+                    _ => Envelope::Capsule {
+                        from: crate::spatial::Vec3::zero(),
+                        to: lumped_com(robot, posed),
+                        radius: *r,
+                    },
+                },
+                EnvelopeArg::Given(env) => env.clone(),
+            };
+            req.envelopes.push((k, envelope));
+        }
         Ok(req)
     }
 
@@ -210,6 +246,15 @@ impl SimplifyOptions {
                 self.max_added_mass.iter().rev().find(|m| m.link == Some(k + 1)).map(|m| m.kg).or(every);
         }
         Ok(rules.into_values().collect())
+    }
+}
+
+/// The mass centre of links `posed..` lumped on link `posed` (1-based count of kept
+/// joints) at zero, in link `posed`'s frame: where the lumped arm's last capsule ends.
+fn lumped_com(robot: &Robot, posed: usize) -> crate::spatial::Vec3 {
+    match robot.lumped(posed - 1, &vec![0.0; robot.dof() - posed]) {
+        Ok(l) => l.links()[posed - 1].inertial.com.clone(),
+        Err(_) => robot.links()[posed - 1].inertial.com.clone(),
     }
 }
 

@@ -6,6 +6,8 @@
 //! alternative.
 
 use super::request::SimplifyTarget;
+use crate::design::{Envelope, Material, PartShape};
+use crate::spatial::Vec3;
 
 mod build;
 
@@ -225,6 +227,78 @@ pub fn com_ellipsoid_arg(text: &str) -> Result<PerLink<[f64; 6]>, String> {
     let (link, rest) = link_and(text, "2:0.1,0,0,0.05,0.05,0.05")?;
     let v = numbers(rest, 6, "CX,CY,CZ,AX,AY,AZ (m)")?;
     Ok(PerLink { link, value: std::array::from_fn(|i| v[i]), text: text.to_string() })
+}
+
+/// A link's envelope, `K:capsule,R` (the default capsule of link K with radius R, m),
+/// `K:capsule,FX,FY,FZ,TX,TY,TZ,R` (the segment from F to T, radius R) or
+/// `K:box,XLO,XHI,YLO,YHI,ZLO,ZHI` (m, compiled link frame). A capsule with only a radius is
+/// completed by [`SimplifyOptions::request`], which knows the arm.
+///
+/// ```
+/// use denoc::design::simplify::options::{envelope_arg, EnvelopeArg};
+/// let e = envelope_arg("2:capsule,0.04").unwrap();
+/// assert_eq!((e.link, e.value), (2, EnvelopeArg::Radius(0.04)));
+/// assert!(envelope_arg("2:sphere,1").unwrap_err().contains("capsule or box"));
+/// ```
+pub fn envelope_arg(text: &str) -> Result<PerLink<EnvelopeArg>, String> {
+    let (link, rest) = link_and(text, "2:capsule,0.05")?;
+    let (kind, numbers_text) = rest.split_once(',').unwrap_or((rest, ""));
+    let value = match kind.trim() {
+        "capsule" => {
+            let count = numbers_text.split(',').count();
+            if count == 1 {
+                EnvelopeArg::Radius(numbers(numbers_text, 1, "R (m)")?[0])
+            } else {
+                let v = numbers(numbers_text, 7, "FX,FY,FZ,TX,TY,TZ,R (m)")?;
+                EnvelopeArg::Given(Envelope::Capsule {
+                    from: Vec3::new(v[0], v[1], v[2]),
+                    to: Vec3::new(v[3], v[4], v[5]),
+                    radius: v[6],
+                })
+            }
+        }
+        "box" => {
+            let v = numbers(numbers_text, 6, "XLO,XHI,YLO,YHI,ZLO,ZHI (m)")?;
+            EnvelopeArg::Given(Envelope::Box { min: Vec3::new(v[0], v[2], v[4]), max: Vec3::new(v[1], v[3], v[5]) })
+        }
+        other => return Err(format!("'{other}': the envelope is a capsule or box (e.g. 2:capsule,0.05)")),
+    };
+    Ok(PerLink { link, value, text: text.to_string() })
+}
+
+/// An envelope option's value: a radius for the link's default capsule, or a whole envelope.
+#[derive(Clone, Debug, PartialEq)]
+pub enum EnvelopeArg {
+    /// The default capsule with this radius (m).
+    Radius(f64),
+    /// This envelope.
+    Given(Envelope),
+}
+
+/// A counterweight material by name (`steel`, `tungsten`, `brass`, `aluminium`, `lead`).
+///
+/// ```
+/// assert!(denoc::design::simplify::options::material_arg("copper").unwrap_err().contains("steel"));
+/// ```
+pub fn material_arg(text: &str) -> Result<Material, String> {
+    Material::parse(text).ok_or_else(|| {
+        let names: Vec<&str> = Material::ALL.iter().map(|m| m.name()).collect();
+        format!("'{}' is not a material: {}", text.trim(), names.join(", "))
+    })
+}
+
+/// A part shape by name (`block`, `cylinder`).
+///
+/// ```
+/// use denoc::design::PartShape;
+/// assert_eq!(denoc::design::simplify::options::shape_arg("cylinder"), Ok(PartShape::Cylinder));
+/// ```
+pub fn shape_arg(text: &str) -> Result<PartShape, String> {
+    match text.trim() {
+        "block" => Ok(PartShape::Block),
+        "cylinder" => Ok(PartShape::Cylinder),
+        other => Err(format!("'{other}' is not a part shape: block, cylinder")),
+    }
 }
 
 /// A number (its range is the library's to check; the subcommand names the flag in the message).

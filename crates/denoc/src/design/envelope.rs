@@ -1,0 +1,311 @@
+//! Where material may be added to a link: its envelope, and the convex condition that keeps
+//! added material inside it.
+//!
+//! # The envelope
+//!
+//! Each link's [`Envelope`] is a region of its compiled link frame (origin on the joint axis,
+//! z along it): by default a **capsule** around the link's kinematic segment — from its joint
+//! origin to the next joint's origin (the last link: to its mass centre) — of radius
+//! `r = DEFAULT_ENVELOPE_RADIUS · L`, L the arm's length scale (the sum of the distances
+//! between consecutive joint origins plus twice the last link's mass-centre distance), or a
+//! capsule or an axis-aligned **box** given per link.
+//!
+//! # Added material inside an ellipsoid
+//!
+//! For an ellipsoid `E = {x : (x − c)ᵀ S (x − c) ≤ 1}` (S ≻ 0), a body's pseudo-inertia
+//! `J = ∫ [x; 1][x; 1]ᵀ dm` ([`super::PseudoInertia`]) has
+//!
+//! ```text
+//! tr(J Q_E) = ∫ (1 − (x − c)ᵀ S (x − c)) dm,    Q_E = [[−S, S c], [cᵀS, 1 − cᵀ S c]],
+//! ```
+//!
+//! which is ≥ 0 for every body inside E; conversely every `ΔJ ⪰ 0` with `tr(ΔJ Q_E) ≥ 0`
+//! comes from some mass distribution inside E (Wensing, Kim & Slotine, RA-L 2017: the
+//! condition is exact for ellipsoids). It is one half-space in the ten parameters of the
+//! added body, so it keeps the design problem convex ([`super::LinkOptions::envelope`]).
+//! A capsule of half-length h and radius r holds the ellipsoid with semi-axes
+//! `(h + r, r, r)` along its segment (its cross-section radius `r √(1 − t²/(h+r)²)` stays
+//! within the capsule's at every distance t from the centre); a box holds the ellipsoid
+//! with semi-axes its half-sides. The solver uses that inscribed ellipsoid, shrunk when the
+//! solid parts that build the added body need room ([`super::parts`]); the parts are then
+//! checked against the envelope itself ([`Envelope::excess`]).
+
+use super::serialize::vec3;
+use crate::spatial::Vec3;
+use crate::Robot;
+use nalgebra::{Matrix3, Matrix4, Vector3};
+use serde::Serialize;
+
+/// Default radius of a link's capsule, relative to the arm's length scale.
+pub const DEFAULT_ENVELOPE_RADIUS: f64 = 0.1;
+
+/// A region of a link's compiled frame where material may be added.
+/// Serialized as `{kind: "capsule", from, to, radius}` or `{kind: "box", min, max}` (m).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Envelope {
+    /// The points within `radius` of the segment from `from` to `to`.
+    Capsule {
+        /// One end of the segment (m).
+        #[serde(serialize_with = "vec3")]
+        from: Vec3,
+        /// The other end (m).
+        #[serde(serialize_with = "vec3")]
+        to: Vec3,
+        /// Radius (m), positive.
+        radius: f64,
+    },
+    /// The axis-aligned box `min ≤ x ≤ max` (m).
+    Box {
+        /// Lower corner (m).
+        #[serde(serialize_with = "vec3")]
+        min: Vec3,
+        /// Upper corner (m).
+        #[serde(serialize_with = "vec3")]
+        max: Vec3,
+    },
+}
+
+/// An ellipsoid `{x : (x − c)ᵀ S (x − c) ≤ 1}`, `S = R diag(1/aᵢ²) Rᵀ`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ellipsoid {
+    /// Centre c (m).
+    pub centre: Vec3,
+    /// The principal axes, the columns of the rotation R (orthonormal).
+    pub axes: Matrix3<f64>,
+    /// The semi-axes aᵢ (m), positive.
+    pub semi_axes: [f64; 3],
+}
+
+fn na(v: &Vec3) -> Vector3<f64> {
+    Vector3::new(v.x, v.y, v.z)
+}
+
+impl Ellipsoid {
+    /// The shape matrix S.
+    pub fn shape(&self) -> Matrix3<f64> {
+        let d = Matrix3::from_diagonal(&Vector3::from_iterator(self.semi_axes.iter().map(|a| 1.0 / (a * a))));
+        self.axes * d * self.axes.transpose()
+    }
+    /// The 4x4 matrix `Q_E` of the module documentation: `tr(J Q_E) ≥ 0` for a body J inside.
+    ///
+    /// ```
+    /// use denoc::design::{Ellipsoid, PseudoInertia};
+    /// use denoc::spatial::Vec3;
+    /// // the unit sphere: a point mass at radius 0.5 is inside, one at radius 2 is not
+    /// let e = Ellipsoid { centre: Vec3::zero(), axes: nalgebra::Matrix3::identity(), semi_axes: [1.0; 3] };
+    /// let inside = PseudoInertia::point_mass(1.0, &Vec3::new(0.5, 0.0, 0.0));
+    /// let outside = PseudoInertia::point_mass(1.0, &Vec3::new(0.0, 2.0, 0.0));
+    /// assert!((inside.matrix() * e.q_matrix()).trace() > 0.0);
+    /// assert!((outside.matrix() * e.q_matrix()).trace() < 0.0);
+    /// ```
+    pub fn q_matrix(&self) -> Matrix4<f64> {
+        let s = self.shape();
+        let c = na(&self.centre);
+        let sc = s * c;
+        let mut q = Matrix4::zeros();
+        q.fixed_view_mut::<3, 3>(0, 0).copy_from(&(-s));
+        q.fixed_view_mut::<3, 1>(0, 3).copy_from(&sc);
+        q.fixed_view_mut::<1, 3>(3, 0).copy_from(&sc.transpose());
+        q[(3, 3)] = 1.0 - c.dot(&sc);
+        q
+    }
+    /// The same ellipsoid with its semi-axes multiplied by `factor` about its centre.
+    pub fn scaled(&self, factor: f64) -> Ellipsoid {
+        Ellipsoid { semi_axes: self.semi_axes.map(|a| a * factor), ..self.clone() }
+    }
+}
+
+impl Envelope {
+    /// The default capsule of link `k` (0-based) of `robot`, of radius `radius` (m): around
+    /// the segment from the link's joint origin to the next joint's origin, or to the mass
+    /// centre for the last link. Its radius is what the module documentation says only when
+    /// the caller passes `DEFAULT_ENVELOPE_RADIUS · L` ([`arm_length_scale`]).
+    ///
+    /// ```
+    /// use denoc::design::Envelope;
+    /// let robot = denoc::model::bundled("planar-2r").unwrap();
+    /// let Envelope::Capsule { to, .. } = Envelope::capsule(&robot, 0, 0.1) else { panic!() };
+    /// assert_eq!(to.x, 1.0); // joint 2 sits 1 m along x of link 1
+    /// ```
+    pub fn capsule(robot: &Robot, k: usize, radius: f64) -> Envelope {
+        let to = match robot.joints().get(k + 1) {
+            Some(next) => next.placement.translation.clone(),
+            None => robot.links()[k].inertial.com.clone(),
+        };
+        Envelope::Capsule { from: Vec3::zero(), to, radius }
+    }
+    /// The default envelopes of every link of `robot` for the relative radius `relative`
+    /// (radius `relative · L`, [`arm_length_scale`]).
+    ///
+    /// ```
+    /// let robot = denoc::model::bundled("saha2006-fig3").unwrap();
+    /// let envelopes = denoc::design::Envelope::defaults(&robot, denoc::design::DEFAULT_ENVELOPE_RADIUS);
+    /// assert_eq!(envelopes.len(), 3);
+    /// ```
+    pub fn defaults(robot: &Robot, relative: f64) -> Vec<Envelope> {
+        let radius = relative * arm_length_scale(robot);
+        (0..robot.dof()).map(|k| Envelope::capsule(robot, k, radius)).collect()
+    }
+    /// The largest ellipsoid of the module documentation inside the envelope.
+    ///
+    /// ```
+    /// use denoc::design::Envelope;
+    /// use denoc::spatial::Vec3;
+    /// let capsule = Envelope::Capsule { from: Vec3::zero(), to: Vec3::new(0.4, 0.0, 0.0), radius: 0.05 };
+    /// let e = capsule.inscribed_ellipsoid();
+    /// assert_eq!(e.centre.x, 0.2);
+    /// assert!((e.semi_axes[0] - 0.25).abs() < 1e-15 && e.semi_axes[1] == 0.05);
+    /// ```
+    pub fn inscribed_ellipsoid(&self) -> Ellipsoid {
+        match self {
+            Envelope::Capsule { from, to, radius } => {
+                let d = na(to) - na(from);
+                let half = 0.5 * d.norm();
+                let centre = (from + to).scale(&0.5);
+                let axes = if half > 0.0 {
+                    let u = d / (2.0 * half);
+                    let (v, w) = orthonormal_complement(&u);
+                    Matrix3::from_columns(&[u, v, w])
+                } else {
+                    Matrix3::identity()
+                };
+                Ellipsoid { centre, axes, semi_axes: [half + radius, *radius, *radius] }
+            }
+            Envelope::Box { min, max } => Ellipsoid {
+                centre: (min + max).scale(&0.5),
+                axes: Matrix3::identity(),
+                semi_axes: [0.5 * (max.x - min.x), 0.5 * (max.y - min.y), 0.5 * (max.z - min.z)],
+            },
+        }
+    }
+    /// How far the point `p` lies outside the envelope (m; ≤ 0 inside).
+    ///
+    /// ```
+    /// use denoc::design::Envelope;
+    /// use denoc::spatial::Vec3;
+    /// let capsule = Envelope::Capsule { from: Vec3::zero(), to: Vec3::new(1.0, 0.0, 0.0), radius: 0.1 };
+    /// assert!((capsule.excess(&Vec3::new(0.5, 0.3, 0.0)) - 0.2).abs() < 1e-15);
+    /// assert!(capsule.excess(&Vec3::new(1.05, 0.0, 0.0)) < 0.0);
+    /// ```
+    pub fn excess(&self, p: &Vec3) -> f64 {
+        match self {
+            Envelope::Capsule { from, to, radius } => {
+                let (a, d, x) = (na(from), na(to) - na(from), na(p));
+                let len2 = d.norm_squared();
+                let t = if len2 > 0.0 { ((x - a).dot(&d) / len2).clamp(0.0, 1.0) } else { 0.0 };
+                (x - a - d * t).norm() - radius
+            }
+            Envelope::Box { min, max } => {
+                let (lo, hi, x) = (na(min), na(max), na(p));
+                (0..3).map(|i| (lo[i] - x[i]).max(x[i] - hi[i])).fold(f64::NEG_INFINITY, f64::max)
+            }
+        }
+    }
+    /// The envelope with its cross-section grown by `factor` (the capsule's radius; the box
+    /// about its centre).
+    pub fn grown(&self, factor: f64) -> Envelope {
+        match self {
+            Envelope::Capsule { from, to, radius } => {
+                Envelope::Capsule { from: from.clone(), to: to.clone(), radius: radius * factor }
+            }
+            Envelope::Box { min, max } => {
+                let c = (min + max).scale(&0.5);
+                Envelope::Box { min: &c + &(min - &c).scale(&factor), max: &c + &(max - &c).scale(&factor) }
+            }
+        }
+    }
+    /// The envelope's size across (m): the capsule's radius, the box's smallest half-side.
+    pub fn cross_section(&self) -> f64 {
+        match self {
+            Envelope::Capsule { radius, .. } => *radius,
+            Envelope::Box { .. } => self.inscribed_ellipsoid().semi_axes.iter().cloned().fold(f64::INFINITY, f64::min),
+        }
+    }
+}
+
+impl std::fmt::Display for Envelope {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let p = |v: &Vec3| format!("({:.4}, {:.4}, {:.4})", v.x, v.y, v.z);
+        match self {
+            Envelope::Capsule { from, to, radius } => {
+                write!(f, "capsule from {} to {} m, radius {radius:.4} m", p(from), p(to))
+            }
+            Envelope::Box { min, max } => write!(f, "box from {} to {} m", p(min), p(max)),
+        }
+    }
+}
+
+/// Two unit vectors completing `u` (unit) to a right-handed orthonormal basis `(u, v, w)`.
+pub(crate) fn orthonormal_complement(u: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+    let pick = if u.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
+    let v = (pick - u * u.dot(&pick)).normalize();
+    (v, u.cross(&v))
+}
+
+/// The arm's length scale L (m): the sum of the distances between consecutive joint
+/// origins plus twice the last link's mass-centre distance from its joint (1 m for an arm
+/// whose joints all coincide with no offset mass).
+///
+/// ```
+/// let robot = denoc::model::bundled("planar-2r").unwrap();
+/// // joint 2 at 1 m; link 2's mass centre 0.4 m from joint 2
+/// assert_eq!(denoc::design::arm_length_scale(&robot), 1.8);
+/// ```
+pub fn arm_length_scale(robot: &Robot) -> f64 {
+    let joints: f64 = robot.joints().iter().skip(1).map(|j| j.placement.translation.norm()).sum();
+    let tip = robot.links().last().map(|l| 2.0 * l.inertial.com.norm()).unwrap_or(0.0);
+    let l = joints + tip;
+    if l > 0.0 && l.is_finite() {
+        l
+    } else {
+        1.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::design::PseudoInertia;
+
+    #[test]
+    fn the_capsule_holds_its_inscribed_ellipsoid() {
+        let capsule =
+            Envelope::Capsule { from: Vec3::new(0.1, 0.2, -0.1), to: Vec3::new(0.5, -0.1, 0.3), radius: 0.07 };
+        let e = capsule.inscribed_ellipsoid();
+        // points on the ellipsoid's surface are inside the capsule
+        for i in 0..40 {
+            for j in 0..20 {
+                let (th, ph) = (i as f64 * 0.157, j as f64 * 0.157);
+                let local = Vector3::new(
+                    e.semi_axes[0] * ph.sin() * th.cos(),
+                    e.semi_axes[1] * ph.sin() * th.sin(),
+                    e.semi_axes[2] * ph.cos(),
+                );
+                let x = na(&e.centre) + e.axes * local;
+                assert!(capsule.excess(&Vec3::new(x.x, x.y, x.z)) < 1e-12, "{x:?}");
+            }
+        }
+        // and the segment's ends reach its tips: the ellipsoid touches the capsule's caps
+        let tip = na(&e.centre) + e.axes.column(0) * e.semi_axes[0];
+        assert!(capsule.excess(&Vec3::new(tip.x, tip.y, tip.z)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_half_space_is_the_mass_weighted_ellipsoid_value() {
+        let e = Envelope::Box { min: Vec3::new(-0.1, -0.2, 0.0), max: Vec3::new(0.3, 0.2, 0.1) }.inscribed_ellipsoid();
+        let s = e.shape();
+        let p = Vec3::new(0.05, 0.1, 0.02);
+        let d = na(&p) - na(&e.centre);
+        let j = PseudoInertia::point_mass(2.0, &p);
+        let expected = 2.0 * (1.0 - d.dot(&(s * d)));
+        assert!(((j.matrix() * e.q_matrix()).trace() - expected).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_point_capsule_is_a_sphere() {
+        let c = Envelope::Capsule { from: Vec3::zero(), to: Vec3::zero(), radius: 0.2 };
+        assert_eq!(c.inscribed_ellipsoid().semi_axes, [0.2; 3]);
+        assert!((c.excess(&Vec3::new(0.0, 0.3, 0.0)) - 0.1).abs() < 1e-15);
+    }
+}

@@ -60,17 +60,17 @@ pub struct Design {
 /// * ``envelope``: where material may be added per link, ``"K:capsule,R"``,
 ///   ``"K:capsule,FX,FY,FZ,TX,TY,TZ,R"``, ``"K:box,XLO,XHI,YLO,YHI,ZLO,ZHI"``, ``{K: "capsule,R"}``
 ///   or a list; ``envelope_radius``: capsules of that radius relative to the arm's length
-///   scale around every link instead of the default spheres; ``material`` (``"steel"``,
-///   ``"tungsten"``, ``"brass"``, ``"aluminium"``, ``"lead"``) and ``shape`` (``"block"``,
-///   ``"cylinder"``) of the counterweights.
+///   scale around every link instead of the default spheres; ``material`` (``"steel"`` when
+///   ``None``, ``"tungsten"``, ``"brass"``, ``"aluminium"``, ``"lead"``) and ``shape``
+///   (``"block"`` when ``None``, ``"cylinder"``) of the counterweights.
 ///
 /// A bad value raises :class:`denoc.OptionError` (a ``ValueError``) whose ``what`` names the
 /// argument. Writing the new arm (the CLI's ``--out``) is ``design.robot.save(path)``.
 #[pyfunction]
 #[pyo3(signature = (robot, *, target = None, joints = None, elements = None, lump = None, lump_at = None,
     link = None, com_box = None, com_ellipsoid = None, max_added_mass = None, weight = None,
-    counter_masses_only = false, free = false, envelope = None, envelope_radius = None, material = String::from("steel"),
-    shape = String::from("block"), samples = 1000, seed = 1))]
+    counter_masses_only = false, free = false, envelope = None, envelope_radius = None, material = None,
+    shape = None, samples = 1000, seed = 1))]
 #[allow(clippy::too_many_arguments)]
 pub fn simplify<'py>(
     py: Python<'py>,
@@ -89,8 +89,8 @@ pub fn simplify<'py>(
     free: bool,
     envelope: Option<Bound<'py, PyAny>>,
     envelope_radius: Option<f64>,
-    material: String,
-    shape: String,
+    material: Option<String>,
+    shape: Option<String>,
     samples: i64,
     seed: i64,
 ) -> PyResult<Design> {

@@ -25,8 +25,8 @@ pub struct Kwargs<'py> {
     pub free: bool,
     pub envelope: Option<Bound<'py, PyAny>>,
     pub envelope_radius: Option<f64>,
-    pub material: String,
-    pub shape: String,
+    pub material: Option<String>,
+    pub shape: Option<String>,
     pub samples: i64,
     pub seed: i64,
 }
@@ -98,8 +98,8 @@ impl<'py> Kwargs<'py> {
             free: self.free,
             envelope: each("envelope", &self.envelope, opts::envelope_arg)?,
             envelope_radius: self.envelope_radius,
-            material: parsed("material", &self.material, opts::material_arg)?,
-            shape: parsed("shape", &self.shape, opts::shape_arg)?,
+            material: parsed("material", self.material.as_deref().unwrap_or("steel"), opts::material_arg)?,
+            shape: parsed("shape", self.shape.as_deref().unwrap_or("block"), opts::shape_arg)?,
             samples,
             seed,
         };

@@ -56,6 +56,32 @@ def test_fig3_constant_is_feasible_and_its_gim_does_not_vary(constant):
     assert sum(p["mass"] for p in d.changes[2]["parts"]) > 0
 
 
+def test_the_parts_are_the_bill_of_materials_and_the_price_is_in_the_dict(constant):
+    d = constant
+    parts = d.parts
+    assert parts and all(p["shape"] == "block" and p["material"] == "steel" for p in parts)
+    assert abs(sum(p["mass"] for p in parts) - d.added_mass) <= 1e-9 * d.added_mass
+    csv = d.bom_csv().splitlines()
+    assert csv[0].startswith("part,link,material,shape,mass_kg") and len(csv) == 1 + len(parts)
+    price = d.to_dict()["price"]
+    assert abs(price["added_mass"] - d.added_mass) <= 1e-12 * d.added_mass  # link sums in another order
+    assert len(price["reflected_inertia"]["after"]) == 3
+    # a constant GIM: each motor sees one inertia at every configuration
+    for r in price["reflected_inertia"]["after"]:
+        assert r["max"] - r["min"] <= 1e-9 * r["mean"]
+    assert price["natural_frequency"]["after"] > 0
+
+
+def test_capsule_envelopes_and_their_growth(fig3):
+    tight = denoc.simplify(fig3, envelope_radius=0.1)
+    assert not tight.feasible
+    small = [r for r in tight.to_dict()["reasons"] if r["kind"] == "envelopes_too_small"]
+    assert small and 2.0 < small[0]["growth"] < 2.6
+    grown = denoc.simplify(fig3, envelope_radius=0.3, material="tungsten", shape="cylinder")
+    assert grown.feasible and all(p["material"] == "tungsten" for p in grown.parts)
+    assert [e["kind"] for e in grown.to_dict()["envelopes"]] == ["capsule"] * 3
+
+
 def test_fig3_decoupled_is_infeasible_by_parallel_axes_and_decoupled_on_joints_1_2_is_met(fig3):
     # the CLI: joints 2 and 3 of fig3 have parallel axes, so element (3, 2) cannot vanish
     d = denoc.simplify(fig3, target="decoupled")

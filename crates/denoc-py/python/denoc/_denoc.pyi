@@ -266,8 +266,8 @@ def simplify(
     free: bool = False,
     envelope: Union[str, dict[int, str], Sequence[str], None] = None,
     envelope_radius: Optional[float] = None,
-    material: str = "steel",
-    shape: str = "block",
+    material: Optional[str] = None,
+    shape: Optional[str] = None,
     samples: int = 1000,
     seed: int = 1,
 ) -> Design: ...

@@ -1,0 +1,202 @@
+//! Redesigns built as real parts inside the links' envelopes: every part inside its envelope
+//! (checked geometrically here), the parts rebuilding the design exactly, the URDF with the
+//! parts reloading to the designed GIM, the envelope growth of a blocked target, and the
+//! price table.
+
+mod common;
+
+use common::{general_link2, spatial_2r};
+use denoc::design::{
+    simplify, Envelope, Material, Part, PartShape, PseudoInertia, Reason, Redesign, SimplifyRequest, SimplifyTarget,
+    Solid,
+};
+use denoc::dynamics::{self, Workspace};
+use denoc::model::{self, urdf};
+use denoc::spatial::Vec3;
+use denoc::Robot;
+use nalgebra::{DMatrix, Vector3};
+use rand::{Rng, SeedableRng};
+
+fn gim_at(robot: &Robot, q: &[f64]) -> DMatrix<f64> {
+    dynamics::gim(robot, &mut Workspace::new(robot), q).unwrap().to_dmatrix()
+}
+
+fn design(robot: &Robot, request: &SimplifyRequest) -> Redesign {
+    let report = simplify(robot, request).unwrap();
+    assert!(report.is_feasible(), "{}: {:?}\n{}", robot.name(), report.reason(), report.solver_log.join("\n"));
+    report.design().unwrap().clone()
+}
+
+/// The corners of a block, or of the 16-gon prism around a cylinder, computed here from the
+/// part's own numbers (not by `Part::hull`).
+fn corners(p: &Part) -> Vec<Vector3<f64>> {
+    let r = p.rotation();
+    let (u, v, w) = (r.col(0), r.col(1), r.col(2));
+    let na = |x: &Vec3| Vector3::new(x.x, x.y, x.z);
+    let (c, u, v, w) = (na(&p.position), na(&u), na(&v), na(&w));
+    let mut out = Vec::new();
+    match p.solid {
+        Solid::Block { size: [a, b, e], .. } => {
+            for i in 0..8 {
+                let s = |bit: usize, len: f64| if i & bit == 0 { -0.5 * len } else { 0.5 * len };
+                out.push(c + u * s(1, a) + v * s(2, b) + w * s(4, e));
+            }
+        }
+        Solid::Cylinder { radius, length } => {
+            let rc = radius / (std::f64::consts::PI / 16.0).cos();
+            for i in 0..16 {
+                let phi = i as f64 * std::f64::consts::PI / 8.0;
+                for end in [-0.5, 0.5] {
+                    out.push(c + u * (end * length) + (v * phi.cos() + w * phi.sin()) * rc);
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Every part inside its link's envelope (the distance to a capsule's segment or the box
+/// bounds, at every corner), and the parts' pseudo-inertias adding up to the change of each
+/// link (relative 1e-12).
+fn assert_parts_inside_and_exact(original: &Robot, d: &Redesign) {
+    for p in d.parts() {
+        for x in corners(p) {
+            let inside = match &d.envelopes[p.link] {
+                Envelope::Capsule { from, to, radius } => {
+                    let (a, b) = (Vector3::new(from.x, from.y, from.z), Vector3::new(to.x, to.y, to.z));
+                    let dir = b - a;
+                    let t = if dir.norm_squared() > 0.0 {
+                        ((x - a).dot(&dir) / dir.norm_squared()).clamp(0.0, 1.0)
+                    } else {
+                        0.0
+                    };
+                    (x - a - dir * t).norm() <= radius + 1e-12
+                }
+                Envelope::Box { min, max } => {
+                    (0..3).all(|i| x[i] >= min.to_array()[i] - 1e-12 && x[i] <= max.to_array()[i] + 1e-12)
+                }
+            };
+            assert!(inside, "{}: part {p} sticks out of {} at {x:?}", original.name(), d.envelopes[p.link]);
+        }
+    }
+    for (k, c) in d.changes.iter().enumerate().take(d.envelopes.len()) {
+        let before = PseudoInertia::from_spatial(&original.spatial_inertias()[k]);
+        let after = PseudoInertia::from_spatial(&d.robot.spatial_inertias()[k]);
+        let built = c.parts.iter().fold(*before.matrix(), |j, p| j + p.pseudo_inertia().matrix());
+        let scale = after.matrix().norm();
+        assert!((built - after.matrix()).norm() <= 1e-12 * scale, "{} link {}", original.name(), k + 1);
+        if c.parts.is_empty() {
+            assert_eq!(c.mass[0], c.mass[1], "a link without parts keeps its mass to the bit");
+        }
+    }
+}
+
+/// The URDF with the parts: passes the model checks and reloads to the designed GIM.
+fn assert_urdf_reloads(original: &Robot, d: &Redesign) {
+    let text = d.to_urdf(original).unwrap();
+    let spec = urdf::parse_str(&text, "with-parts.urdf", None).unwrap();
+    assert!(Robot::check(&spec).is_empty(), "{:?}", Robot::check(&spec));
+    let back = Robot::new(spec).unwrap();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    for _ in 0..20 {
+        let q: Vec<f64> = (0..back.dof()).map(|_| rng.gen_range(-3.0..3.0)).collect();
+        let (a, b) = (gim_at(&back, &q), gim_at(&d.robot, &q));
+        assert!((&a - &b).abs().max() <= 1e-12 * b.abs().max(), "{}: {a} vs {b}", original.name());
+    }
+}
+
+#[test]
+fn planar_and_spatial_2r_are_made_constant_inside_their_envelopes() {
+    let with = |radius: Option<f64>| SimplifyRequest {
+        envelope_radius: radius,
+        ..SimplifyRequest::new(SimplifyTarget::CONSTANT)
+    };
+    // the default spheres, and capsules: of 0.1 L for the planar arm, 0.25 L for the spatial
+    // one (whose capsules of 0.1 L must grow 2.13x, the reason says)
+    let cases = [
+        (model::bundled("planar-2r").unwrap(), None),
+        (model::bundled("planar-2r").unwrap(), Some(0.1)),
+        (spatial_2r(general_link2()), None),
+        (spatial_2r(general_link2()), Some(0.25)),
+    ];
+    for (robot, radius) in cases {
+        let d = design(&robot, &with(radius));
+        if let Some(r) = radius {
+            let l = denoc::design::arm_length_scale(&robot);
+            assert!(d
+                .envelopes
+                .iter()
+                .all(|e| matches!(e, Envelope::Capsule { radius, .. } if (radius - r * l).abs() < 1e-12)));
+        }
+        assert!(d.parts().count() >= 2);
+        assert_parts_inside_and_exact(&robot, &d);
+        assert_urdf_reloads(&robot, &d);
+        assert!(d.verification.passed && d.verification.exact_variation <= 1e-9);
+    }
+    let tight = simplify(&spatial_2r(general_link2()), &with(Some(0.1))).unwrap();
+    assert!(tight
+        .reasons()
+        .iter()
+        .any(|r| matches!(r, Reason::EnvelopesTooSmall { growth: Some(g), .. } if *g > 2.0 && *g < 2.3)));
+}
+
+#[test]
+fn fig3_in_tight_capsules_says_how_much_they_must_grow() {
+    let robot = model::bundled("saha2006-fig3").unwrap();
+    let tight = SimplifyRequest { envelope_radius: Some(0.1), ..SimplifyRequest::new(SimplifyTarget::CONSTANT) };
+    let report = simplify(&robot, &tight).unwrap();
+    assert!(!report.is_feasible());
+    let growth = report
+        .reasons()
+        .iter()
+        .find_map(|r| match r {
+            Reason::EnvelopesTooSmall { growth, .. } => *growth,
+            _ => None,
+        })
+        .expect("the envelopes are named as the reason");
+    assert!(growth > 2.0 && growth < 2.6, "growth {growth}");
+    // the smallest growth is enough, 10 % less is not (bisected to 2 %)
+    let grown = SimplifyRequest { envelope_radius: Some(0.1 * growth), ..tight.clone() };
+    let d = design(&robot, &grown);
+    assert_parts_inside_and_exact(&robot, &d);
+    let short = SimplifyRequest { envelope_radius: Some(0.1 * growth * 0.9), ..tight };
+    assert!(!simplify(&robot, &short).unwrap().is_feasible());
+}
+
+#[test]
+fn fig3_with_the_default_spheres_in_every_material_and_shape() {
+    let robot = model::bundled("saha2006-fig3").unwrap();
+    for material in [Material::Steel, Material::Tungsten, Material::Aluminium] {
+        for shape in [PartShape::Block, PartShape::Cylinder] {
+            let request = SimplifyRequest { material, shape, ..SimplifyRequest::new(SimplifyTarget::CONSTANT) };
+            let d = design(&robot, &request);
+            assert!(d.parts().all(|p| p.material == material));
+            assert_parts_inside_and_exact(&robot, &d);
+            assert_urdf_reloads(&robot, &d);
+            // link 1 gets nothing and keeps its inertial to the bit
+            assert_eq!(d.robot.links()[0].inertial, robot.links()[0].inertial);
+        }
+    }
+}
+
+#[test]
+fn puma560_joints_1_to_3_with_the_wrist_lumped_have_a_price_and_a_part_list() {
+    let robot = model::bundled("puma560").unwrap();
+    let request = SimplifyRequest {
+        lump: Some(denoc::design::Lump { keep: 3, at: vec![0.0; 3] }),
+        ..SimplifyRequest::new(SimplifyTarget::CONSTANT)
+    };
+    let d = design(&robot, &request);
+    assert_parts_inside_and_exact(&robot, &d);
+    let mass: f64 = d.parts().map(|p| p.mass).sum();
+    assert!((mass - d.added_mass).abs() <= 1e-9 * mass);
+    let price = &d.price;
+    assert!((price.added_mass - d.added_mass).abs() <= 1e-9 * mass);
+    // the inertia each motor sees grows, and every figure of the table is finite
+    for i in 0..3 {
+        assert!(price.reflected_inertia.after[i].mean > price.reflected_inertia.before[i].mean);
+    }
+    assert!(price.natural_frequency.before > 0.0 && price.natural_frequency.after > 0.0);
+    let text = price.to_string();
+    assert!(text.contains("added mass") && !text.contains("NaN"), "{text}");
+}

@@ -396,3 +396,52 @@ fn distance_to_segment(x: [f64; 3], a: [f64; 3], b: [f64; 3]) -> f64 {
     let t = if len2 > 0.0 { ((0..3).map(|i| (x[i] - a[i]) * d[i]).sum::<f64>() / len2).clamp(0.0, 1.0) } else { 0.0 };
     (0..3).map(|i| (x[i] - a[i] - t * d[i]).powi(2)).sum::<f64>().sqrt()
 }
+
+#[test]
+fn a_near_constant_target_and_the_trade_off_curve() {
+    let exact = denoc(["simplify", "saha2006-fig3", "--target", "constant", "--json"]).expect_code(0).json();
+    let j = denoc(["simplify", "saha2006-fig3", "--target", "constant", "--tolerance", "0.05", "--pareto", "--json"])
+        .expect_code(0)
+        .json();
+    let v = &j["verification"];
+    assert!(v["exact_variation"].as_f64().unwrap() <= 0.05 && v["tolerance"] == 0.05, "{v}");
+    assert!(j["added_mass"].as_f64().unwrap() < exact["added_mass"].as_f64().unwrap());
+    let curve = j["pareto"].as_array().unwrap();
+    assert_eq!(curve.len(), 8);
+    assert!(curve[7]["tolerance"].is_null());
+    let mass: Vec<f64> = curve.iter().map(|p| p["added_mass"].as_f64().unwrap()).collect();
+    assert!(mass.windows(2).all(|w| w[0] <= w[1]), "{mass:?}");
+    assert!(j["original_variation"].as_f64().unwrap() > 0.9);
+    let text = denoc(["simplify", "saha2006-fig3", "--target", "constant", "--pareto"]).expect_code(0).stdout;
+    assert!(text.contains("trade-off (least added mass") && text.contains("exact"), "{text}");
+    // refused: a tolerance on a decoupled target, a bad number
+    let e = denoc(["simplify", "saha2006-fig3", "--target", "decoupled", "--tolerance", "0.1"]).expect_code(2).stderr;
+    assert!(e.contains("--tolerance"), "{e}");
+    let e = denoc(["simplify", "saha2006-fig3", "--target", "constant", "--tolerance", "-1"]).expect_code(2).stderr;
+    assert!(e.contains("--tolerance = -1"), "{e}");
+}
+
+#[test]
+fn the_bill_of_materials_is_written_as_csv() {
+    let dir = tempfile::tempdir().unwrap();
+    let bom = dir.path().join("fig3.csv");
+    let out = dir.path().join("fig3.urdf");
+    denoc([
+        "simplify",
+        "saha2006-fig3",
+        "--target",
+        "constant",
+        "--bom",
+        bom.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ])
+    .expect_code(0);
+    let csv = std::fs::read_to_string(&bom).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert!(lines[0].starts_with("part,link,material,shape,mass_kg"));
+    assert_eq!(lines.len(), 5, "{csv}");
+    let urdf = std::fs::read_to_string(&out).unwrap();
+    assert_eq!(urdf.matches("_counterweight_").count() / 3, 4, "each part: its link, its joint and its child tag");
+    denoc(["check", out.to_str().unwrap()]).expect_code(0);
+}

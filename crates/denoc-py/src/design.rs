@@ -62,7 +62,8 @@ pub struct Design {
 ///   or a list; ``envelope_radius``: capsules of that radius relative to the arm's length
 ///   scale around every link instead of the default spheres; ``material`` (``"steel"`` when
 ///   ``None``, ``"tungsten"``, ``"brass"``, ``"aluminium"``, ``"lead"``) and ``shape``
-///   (``"block"`` when ``None``, ``"cylinder"``) of the counterweights.
+///   (``"block"`` when ``None``, ``"cylinder"``) of the counterweights; ``tolerance``: a
+///   near-constant target, the GIM variation accepted (relative).
 ///
 /// A bad value raises :class:`denoc.OptionError` (a ``ValueError``) whose ``what`` names the
 /// argument. Writing the new arm (the CLI's ``--out``) is ``design.robot.save(path)``.
@@ -70,7 +71,7 @@ pub struct Design {
 #[pyo3(signature = (robot, *, target = None, joints = None, elements = None, lump = None, lump_at = None,
     link = None, com_box = None, com_ellipsoid = None, max_added_mass = None, weight = None,
     counter_masses_only = false, free = false, envelope = None, envelope_radius = None, material = None,
-    shape = None, samples = 1000, seed = 1))]
+    shape = None, tolerance = None, samples = 1000, seed = 1))]
 #[allow(clippy::too_many_arguments)]
 pub fn simplify<'py>(
     py: Python<'py>,
@@ -91,6 +92,7 @@ pub fn simplify<'py>(
     envelope_radius: Option<f64>,
     material: Option<String>,
     shape: Option<String>,
+    tolerance: Option<f64>,
     samples: i64,
     seed: i64,
 ) -> PyResult<Design> {
@@ -112,6 +114,7 @@ pub fn simplify<'py>(
         envelope_radius,
         material,
         shape,
+        tolerance,
         samples,
         seed,
     };
@@ -130,6 +133,7 @@ pub fn simplify<'py>(
 fn kwarg_of(what: &str) -> Option<&'static str> {
     Some(match what {
         "envelope radius" => "envelope_radius",
+        "tolerance" => "tolerance",
         w if w.starts_with("envelope of link") => "envelope",
         "verification samples" => "samples",
         "targeted joints" | "joint" => "joints",

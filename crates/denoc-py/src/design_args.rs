@@ -27,6 +27,7 @@ pub struct Kwargs<'py> {
     pub envelope_radius: Option<f64>,
     pub material: Option<String>,
     pub shape: Option<String>,
+    pub tolerance: Option<f64>,
     pub samples: i64,
     pub seed: i64,
 }
@@ -65,6 +66,7 @@ impl<'py> Kwargs<'py> {
         d.set_item("envelope_radius", self.envelope_radius)?;
         d.set_item("material", &self.material)?;
         d.set_item("shape", &self.shape)?;
+        d.set_item("tolerance", self.tolerance)?;
         d.set_item("samples", self.samples)?;
         d.set_item("seed", self.seed)?;
         Ok(d)
@@ -100,6 +102,7 @@ impl<'py> Kwargs<'py> {
             envelope_radius: self.envelope_radius,
             material: parsed("material", self.material.as_deref().unwrap_or("steel"), opts::material_arg)?,
             shape: parsed("shape", self.shape.as_deref().unwrap_or("block"), opts::shape_arg)?,
+            tolerance: self.tolerance,
             samples,
             seed,
         };

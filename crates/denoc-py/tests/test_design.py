@@ -135,6 +135,7 @@ SAME = [
     (["--target", "constant", "--envelope-radius", "0.3", "--envelope", "3:capsule,0.25", "--material", "tungsten", "--shape", "cylinder"],
      {"envelope_radius": 0.3, "envelope": {3: "capsule,0.25"}, "material": "tungsten", "shape": "cylinder"}),
     (["--target", "constant", "--samples", "20", "--seed", "9"], {"samples": 20, "seed": 9}),
+    (["--target", "constant", "--tolerance", "0.05"], {"tolerance": 0.05}),
 ]
 
 
@@ -181,6 +182,7 @@ BAD = [
     ({"weight": "7:1"}, "weight"),
     ({"free": True, "counter_masses_only": True}, "free"),
     ({"envelope_radius": -1.0}, "envelope_radius"),
+    ({"tolerance": -1.0}, "tolerance"),
     ({"envelope": "2:sphere,1"}, "envelope"),
     ({"material": "wood"}, "material"),
     ({"samples": 0}, "samples"),

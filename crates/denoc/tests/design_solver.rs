@@ -893,3 +893,28 @@ fn constant_gim_of_puma560_forces_the_wrist_links_degenerate() {
     assert_eq!(sol.forced_degenerate(), vec![3, 4, 5], "links 4-6: {}", sol.explain());
     assert!(sol.residual.relative < RESIDUAL_RTOL);
 }
+
+#[test]
+fn inequalities_across_links_hold_at_the_solution_and_only_when_active() {
+    // Planar 2R: the sum of the two links' first moments along x at most 0.3 kg·m (it is
+    // 2·0.5 + 1.5·0.4 = 1.6 kg·m), nothing else asked.
+    let robot = denoc::model::bundled("planar-2r").unwrap();
+    let pi0 = robot_parameters(&robot);
+    let mut a = DVector::zeros(20);
+    a[1] = 1.0;
+    a[11] = 1.0;
+    let mut problem = DesignProblem::new(DMatrix::zeros(0, 20), DVector::zeros(0), pi0.clone()).unwrap();
+    problem.inequalities.push((a.clone(), 0.3));
+    let sol = solve(&problem, &SolverOptions::default()).unwrap();
+    assert_eq!(sol.status, Status::Converged, "{}", sol.explain());
+    let hx = sol.pi[1] + sol.pi[11];
+    assert!(hx <= 0.3 + 1e-9 && hx >= 0.3 - 1e-6, "active: {hx}");
+    assert!(sol.inequality_violation <= sol.tolerance);
+    // an inactive inequality changes nothing
+    problem.inequalities[0].1 = 5.0;
+    let sol = solve(&problem, &SolverOptions::default()).unwrap();
+    assert!((sol.pi.clone() - &pi0).amax() <= 1e-9 * pi0.amax());
+    // a malformed one is refused
+    problem.inequalities[0] = (DVector::zeros(3), 0.0);
+    assert!(solve(&problem, &SolverOptions::default()).is_err());
+}

@@ -200,3 +200,36 @@ fn puma560_joints_1_to_3_with_the_wrist_lumped_have_a_price_and_a_part_list() {
     let text = price.to_string();
     assert!(text.contains("added mass") && !text.contains("NaN"), "{text}");
 }
+
+#[test]
+fn fig3_near_constant_costs_less_than_constant_and_the_curve_is_monotone() {
+    let robot = model::bundled("saha2006-fig3").unwrap();
+    let exact = design(&robot, &SimplifyRequest::new(SimplifyTarget::CONSTANT));
+    let near =
+        design(&robot, &SimplifyRequest { tolerance: Some(0.05), ..SimplifyRequest::new(SimplifyTarget::CONSTANT) });
+    // within 5 % over the whole joint space (exact bound), checked here from the kernels too
+    assert!(near.verification.exact_variation <= 0.05 && near.verification.passed);
+    let mean = &near.gim;
+    let scale = mean.amax();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+    for _ in 0..200 {
+        let q: Vec<f64> = (0..3).map(|_| rng.gen_range(-3.1..3.1)).collect();
+        assert!((gim_at(&near.robot, &q) - mean).abs().max() <= 0.05 * scale);
+    }
+    assert!(near.added_mass < exact.added_mass, "{} vs {}", near.added_mass, exact.added_mass);
+    assert_parts_inside_and_exact(&robot, &near);
+    // the trade-off: 8 points, loosest first, monotone, ending at the exact design's mass
+    let curve = denoc::design::simplify::pareto(&robot, &SimplifyRequest::new(SimplifyTarget::CONSTANT)).unwrap();
+    assert_eq!(curve.len(), 8);
+    let mass: Vec<f64> = curve.iter().map(|p| p.added_mass.unwrap()).collect();
+    assert!(mass.windows(2).all(|w| w[0] <= w[1]), "{mass:?}");
+    assert!((mass[7] - exact.added_mass).abs() <= 1e-9 * exact.added_mass);
+    for p in &curve {
+        if let (Some(t), Some(v)) = (p.tolerance, p.variation) {
+            assert!(v <= t, "{p:?}");
+        }
+    }
+    // a tolerance on a decoupled target is refused
+    let bad = SimplifyRequest { tolerance: Some(0.1), ..SimplifyRequest::new(SimplifyTarget::DECOUPLED) };
+    assert!(matches!(simplify(&robot, &bad), Err(denoc::Error::Conflict { .. })));
+}

@@ -268,6 +268,7 @@ def simplify(
     envelope_radius: Optional[float] = None,
     material: Optional[str] = None,
     shape: Optional[str] = None,
+    tolerance: Optional[float] = None,
     samples: int = 1000,
     seed: int = 1,
 ) -> Design: ...

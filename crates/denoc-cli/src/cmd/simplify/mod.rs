@@ -105,6 +105,10 @@ pub struct SimplifyArgs {
     /// Shape of the counterweights: block, or cylinder (where the added body allows it)
     #[arg(long, value_name = "S", default_value = "block", value_parser = shape_arg)]
     shape: PartShape,
+    /// Near-constant: accept a GIM that varies by at most X (relative to its largest mean
+    /// entry, bounded over the whole joint space) instead of not at all (constant target only)
+    #[arg(long, value_name = "X", allow_negative_numbers = true)]
+    tolerance: Option<f64>,
     /// Random configurations of the verification, 1 to 1000000 (each costs a GIM evaluation
     /// per design verified)
     #[arg(long, value_name = "N", default_value_t = 1000, allow_negative_numbers = true)]
@@ -116,6 +120,10 @@ pub struct SimplifyArgs {
     /// target is met
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
+    /// Also compute the trade-off curve: the least-cost design for 8 tolerances from half the
+    /// original's GIM variation down to exact constancy (constant target only)
+    #[arg(long)]
+    pareto: bool,
     /// Write the bill of materials (one row per part) here as CSV (atomically) when the
     /// target is met
     #[arg(long, value_name = "FILE.csv")]
@@ -168,6 +176,7 @@ fn request(robot: &Robot, args: &SimplifyArgs) -> anyhow::Result<SimplifyRequest
         envelope: args.envelope.clone(),
         material: args.material,
         shape: args.shape,
+        tolerance: args.tolerance,
         samples: usize::try_from(args.samples).unwrap_or(usize::MAX),
         seed: args.seed,
     };
@@ -199,10 +208,24 @@ pub fn run(robot: &Robot, args: &SimplifyArgs) -> anyhow::Result<bool> {
         let parts: Vec<_> = d.parts().cloned().collect();
         denoc::file::write_atomic(path, denoc::design::bom_csv(&parts).as_bytes())?;
     }
+    let curve = if args.pareto {
+        let v0 = denoc::design::simplify::original_variation(robot, &request).map_err(flagged)?;
+        Some((v0, denoc::design::simplify::pareto(robot, &request).map_err(flagged)?))
+    } else {
+        None
+    };
     if args.json {
-        println!("{}", denoc::json::to_string(&to_json(&report, written.as_deref())?)?);
+        let mut j = to_json(&report, written.as_deref())?;
+        if let Some((v0, points)) = &curve {
+            j["pareto"] = serde_json::to_value(points)?;
+            j["original_variation"] = (*v0).into();
+        }
+        println!("{}", denoc::json::to_string(&j)?);
     } else {
         print!("{}", render(robot, &args.model, &report, written.as_deref(), args.out.as_deref()));
+        if let Some((v0, points)) = &curve {
+            print!("{}", text::pareto_text(*v0, points));
+        }
     }
     Ok(report.is_feasible())
 }
@@ -211,6 +234,8 @@ pub fn run(robot: &Robot, args: &SimplifyArgs) -> anyhow::Result<bool> {
 fn flag_of(what: &str) -> Option<&'static str> {
     Some(match what {
         "envelope radius" => "--envelope-radius",
+        "tolerance" => "--tolerance",
+        "pareto" => "--pareto",
         w if w.starts_with("envelope of link") => "--envelope",
         "verification samples" => "--samples",
         "targeted joints" | "joint" => "--joints",

@@ -318,3 +318,28 @@ fn factors_text(names: &[String], f: &Udu) -> String {
 fn indent(text: &str) -> String {
     text.lines().map(|l| format!("  {l}\n")).collect()
 }
+
+/// The trade-off curve of `--pareto`.
+pub(super) fn pareto_text(v0: f64, points: &[denoc::design::simplify::ParetoPoint]) -> String {
+    let s = format!(
+        "\ntrade-off (least added mass for each GIM variation accepted; the original varies by {}):\n",
+        num(v0)
+    );
+    let mut t = Table::new(&[
+        ("tolerance", Align::Right),
+        ("added mass (kg)", Align::Right),
+        ("motor inertia increase", Align::Right),
+        ("parts", Align::Right),
+        ("variation reached", Align::Right),
+    ]);
+    for p in points {
+        t.row(vec![
+            p.tolerance.map_or("exact".to_string(), num),
+            p.added_mass.map_or("infeasible".to_string(), num),
+            p.reflected_inertia_increase.map_or("-".to_string(), |x| format!("{:.1} %", 100.0 * x)),
+            p.parts.to_string(),
+            p.variation.map_or("-".to_string(), num),
+        ]);
+    }
+    s + &t.render()
+}

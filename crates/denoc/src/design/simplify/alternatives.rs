@@ -462,8 +462,8 @@ pub(super) fn nearest_alternative(
     };
     let samples = request.samples.min(200);
     let exact = analysis::exact_bounds(&near)?;
-    let before = verify_with(work, work_exact, request.target, scope, samples, request.seed)?;
-    let after = verify_with(&near, &exact, request.target, scope, samples, request.seed)?;
+    let before = verify_with(work, work_exact, request.target, scope, samples, request.seed, None)?;
+    let after = verify_with(&near, &exact, request.target, scope, samples, request.seed, None)?;
     if after.max_variation.is_nan() || after.max_variation >= before.max_variation {
         return Ok(None);
     }

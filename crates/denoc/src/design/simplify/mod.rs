@@ -70,8 +70,10 @@
 
 mod alternatives;
 mod build;
+mod near;
 pub mod options;
 mod outcome;
+mod pareto;
 mod reasons;
 mod request;
 mod rows;
@@ -79,6 +81,7 @@ mod verify;
 
 pub use alternatives::{Alternative, LumpedResult};
 pub use outcome::{DesignMode, LinkChange, Outcome, Redesign, SimplifyReport, Udu};
+pub use pareto::{original_variation, pareto, ParetoPoint, PARETO_FRACTIONS};
 pub use reasons::{NamedLink, Reason};
 pub use request::{
     AlternativeRequest, GimTarget, LinkRule, Lump, SimplifyRequest, SimplifyTarget, MAX_SAMPLES, REACH_FACTOR,
@@ -198,50 +201,91 @@ const PART_ROUNDS: usize = 8;
 /// envelope that lets it through is searched for the reason.
 fn search(work: &Robot, request: &SimplifyRequest, scope: &Scope) -> Result<Search> {
     let pi0 = robot_parameters(work);
-    let target_rows = rows::target_rows(work, request.target, scope)?;
+    let target_rows = rows::target_rows(work, request.target, scope, request.tolerance.is_some())?;
     let (rule_a, rule_b) = rows::rule_rows(work, &request.links);
     let a = rows::stack(&[&target_rows, &rule_a]);
     let b =
         DVector::from_iterator(a.nrows(), std::iter::repeat_n(0.0, target_rows.nrows()).chain(rule_b.iter().copied()));
-    let problem = DesignProblem::new(a, b, pi0.clone())?;
+    let base = DesignProblem::new(a, b, pi0.clone())?;
+    let mut near = match request.tolerance {
+        Some(x) => Some(near::NearConstant::new(work, request, scope, x)?),
+        None => None,
+    };
     let envelopes = envelopes(work, request);
     let mut log = Vec::new();
     let mut evidence = Evidence::default();
     for mode in [DesignMode::GainOnly, DesignMode::Free] {
-        let solved = solve_mode(work, request, &problem, mode, &envelopes, &mut log, &mut evidence)?;
-        let Some((parts, pi)) = solved else {
-            if mode == DesignMode::GainOnly && held_by_envelopes(&evidence) {
-                evidence.envelope_growth = envelope_growth(work, request, &problem, &envelopes)?;
+        // the budget first shared as the original arm's variation is
+        let mut weights = near.as_ref().map(|nc| nc.reweighted(&pi0));
+        let mut best: Option<Design> = None;
+        for round in 0..near.as_ref().map_or(1, |_| near::ROUNDS) {
+            let mut problem = base.clone();
+            if let (Some(nc), Some(w)) = (&near, &weights) {
+                problem.inequalities = nc.inequalities(w);
             }
-            continue;
-        };
-        let label = mode.to_string();
-        let Ok(new_work) = robot_with_parameters(work, &pi) else {
-            log.push(format!("{label}: the design does not compile as a model"));
-            continue;
-        };
-        let exact = analysis::exact_bounds(&new_work)?;
-        let verification =
-            verify::verify_with(&new_work, &exact, request.target, scope, request.samples, request.seed)?;
-        if verification.passed {
-            let design = Design { robot: new_work, exact, verification, pi, parts };
+            let solved = solve_mode(work, request, &problem, mode, &envelopes, &mut log, &mut evidence)?;
+            let Some((parts, pi)) = solved else {
+                if let (Some(nc), Some(nearest)) = (&mut near, &evidence.nearest) {
+                    if round + 1 < near::ROUNDS && best.is_none() {
+                        // share the budget as the nearest realizable point varies, at its scale,
+                        // and try again
+                        weights = Some(nc.reweighted(nearest));
+                        if let Ok(r) = robot_with_parameters(work, nearest) {
+                            nc.at_scale(scope.scale(&analysis::exact_bounds(&r)?.gim_mean));
+                        }
+                        continue;
+                    }
+                }
+                if round == 0 && mode == DesignMode::GainOnly && held_by_envelopes(&evidence) {
+                    evidence.envelope_growth = envelope_growth(work, request, &problem, &envelopes)?;
+                }
+                break;
+            };
+            if let Some(nc) = &near {
+                weights = Some(nc.reweighted(&pi));
+            }
+            let label = if round == 0 { mode.to_string() } else { format!("{mode}, allocation {}", round + 1) };
+            let Ok(new_work) = robot_with_parameters(work, &pi) else {
+                log.push(format!("{label}: the design does not compile as a model"));
+                break;
+            };
+            let exact = analysis::exact_bounds(&new_work)?;
+            let (samples, seed, tolerance) = (request.samples, request.seed, request.tolerance);
+            let verification = verify::verify_with(&new_work, &exact, request.target, scope, samples, seed, tolerance)?;
+            if let Some(nc) = &mut near {
+                nc.rescale(verification.exact_variation);
+            }
+            let near_miss =
+                near.is_some() && verification.problems.is_empty() && verification.max_gravity <= MAX_GRAVITY;
+            if verification.passed {
+                let lighter = best.as_ref().is_none_or(|b| new_work.total_mass() < b.robot.total_mass());
+                if lighter {
+                    best = Some(Design { robot: new_work, exact, verification, pi, parts });
+                }
+                continue;
+            }
+            let v = &verification;
+            log.push(format!(
+                "{label}: verification failed (variation {:.2e}, exact {:.2e}, Coriolis {:.2e}, off-diagonal {:.2e}, \
+                 gravity {:.2e}, {} problem(s))",
+                v.max_variation,
+                v.exact_variation,
+                v.max_coriolis,
+                v.max_off_diagonal,
+                v.max_gravity,
+                v.problems.len()
+            ));
+            if !near_miss {
+                break; // a near-constant design over its tolerance is solved again with a smaller budget
+            }
+        }
+        if let Some(design) = best {
             if mode == DesignMode::Free && !request.allow_free {
                 evidence.free_alternative = Some(design);
                 return Ok(Search { found: None, evidence, log });
             }
             return Ok(Search { found: Some((mode, design)), evidence, log });
         }
-        let v = &verification;
-        log.push(format!(
-            "{label}: verification failed (variation {:.2e}, exact {:.2e}, Coriolis {:.2e}, off-diagonal {:.2e}, \
-             gravity {:.2e}, {} problem(s))",
-            v.max_variation,
-            v.exact_variation,
-            v.max_coriolis,
-            v.max_off_diagonal,
-            v.max_gravity,
-            v.problems.len()
-        ));
     }
     Ok(Search { found: None, evidence, log })
 }

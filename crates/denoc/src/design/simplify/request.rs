@@ -246,6 +246,10 @@ pub struct SimplifyRequest {
     pub material: Material,
     /// Shape of the counterweights (default blocks).
     pub shape: PartShape,
+    /// A near-constant target: the largest GIM variation accepted (relative, as
+    /// [`super::Verification::exact_variation`]) instead of none; `None` (the default) for
+    /// exactly constant. Only with the `constant` GIM target.
+    pub tolerance: Option<f64>,
     /// Accept the free mode (mass centres and inertias moved, material possibly removed) when
     /// counter-masses alone fail. Off by default (links only gain material); the free design is
     /// then offered as an alternative.
@@ -276,6 +280,7 @@ impl SimplifyRequest {
             envelopes: Vec::new(),
             material: Material::Steel,
             shape: PartShape::Block,
+            tolerance: None,
             allow_free: false,
             solver: SolverOptions::default(),
         }
@@ -308,6 +313,25 @@ impl SimplifyRequest {
         }
         for (k, e) in &self.envelopes {
             check_envelope(*k, e)?;
+        }
+        if let Some(x) = self.tolerance {
+            if !(x > 0.0 && x.is_finite()) {
+                return Err(Error::InvalidOption {
+                    what: "tolerance".into(),
+                    value: x.to_string(),
+                    reason: "must be positive and finite (the GIM variation accepted, relative)".into(),
+                });
+            }
+            if self.target.gim != GimTarget::Constant {
+                return Err(Error::Conflict {
+                    what: "tolerance".into(),
+                    reason: format!(
+                        "a tolerance relaxes a constant GIM; the {} target has {}",
+                        self.target,
+                        if self.target.gim == GimTarget::Any { "no GIM part" } else { "a decoupled one" }
+                    ),
+                });
+            }
         }
         Ok(())
     }

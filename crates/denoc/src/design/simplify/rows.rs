@@ -71,20 +71,18 @@ pub(super) fn stack(parts: &[&DMatrix<f64>]) -> DMatrix<f64> {
 
 /// The target as homogeneous rows `A π = 0` (exact Fourier coefficients), compressed to an
 /// orthonormal basis of their row space (module documentation, step 1).
-pub(super) fn target_rows(work: &Robot, target: SimplifyTarget, scope: &Scope) -> Result<DMatrix<f64>> {
+/// With `near_constant`, the GIM part is left out (it becomes inequalities,
+/// [`coefficient_rows`]).
+pub(super) fn target_rows(
+    work: &Robot,
+    target: SimplifyTarget,
+    scope: &Scope,
+    near_constant: bool,
+) -> Result<DMatrix<f64>> {
     let n = work.dof();
     let joints = &scope.joints;
-    let all = joints.len() == n;
     let mut parts = Vec::new();
-    let decoupled = target.gim == GimTarget::Decoupled;
-    let gim_target = match (target.gim, all) {
-        (GimTarget::Any, _) => None,
-        _ if scope.elements => Some(Target::Elements { elements: scope.lower(), zero: decoupled }),
-        (GimTarget::Constant, true) => Some(Target::Constant),
-        (GimTarget::Decoupled, true) => Some(Target::Decoupled),
-        (_, false) => Some(Target::Block { joints: joints.to_vec(), decoupled }),
-    };
-    if let Some(t) = gim_target {
+    if let Some(t) = gim_target(n, target, scope).filter(|_| !near_constant) {
         parts.push(analysis::invariance_system(work, &t)?.a);
     }
     if target.balanced {
@@ -101,6 +99,39 @@ pub(super) fn target_rows(work: &Robot, target: SimplifyTarget, scope: &Scope) -
     let refs: Vec<&DMatrix<f64>> = parts.iter().collect();
     let mut a = if refs.is_empty() { DMatrix::zeros(0, 10 * n) } else { stack(&refs) };
     Ok(compress_rows(&mut a))
+}
+
+/// The analysis target of the GIM part of a simplify target.
+fn gim_target(n: usize, target: SimplifyTarget, scope: &Scope) -> Option<Target> {
+    let decoupled = target.gim == GimTarget::Decoupled;
+    match (target.gim, scope.joints.len() == n) {
+        (GimTarget::Any, _) => None,
+        _ if scope.elements => Some(Target::Elements { elements: scope.lower(), zero: decoupled }),
+        (GimTarget::Constant, true) => Some(Target::Constant),
+        (GimTarget::Decoupled, true) => Some(Target::Decoupled),
+        (_, false) => Some(Target::Block { joints: scope.joints.to_vec(), decoupled }),
+    }
+}
+
+/// The non-constant Fourier coefficients of each targeted GIM element as rows `c = A π`,
+/// one matrix per element (its coefficients' rows), for a near-constant target.
+pub(super) fn coefficient_rows(work: &Robot, target: SimplifyTarget, scope: &Scope) -> Result<Vec<DMatrix<f64>>> {
+    let Some(t) = gim_target(work.dof(), target, scope) else {
+        return Ok(vec![]);
+    };
+    let system = analysis::invariance_system(work, &t)?;
+    let mut groups: Vec<((usize, usize), Vec<usize>)> = Vec::new();
+    for (i, label) in system.rows.iter().enumerate() {
+        if label.index.iter().all(|&h| h == 0) {
+            continue; // a constant coefficient (decoupled's off-diagonal means): not a variation
+        }
+        let key = (label.row, label.col);
+        match groups.iter_mut().find(|(k, _)| *k == key) {
+            Some((_, rows)) => rows.push(i),
+            None => groups.push((key, vec![i])),
+        }
+    }
+    Ok(groups.into_iter().map(|(_, rows)| system.a.select_rows(rows.iter())).collect())
 }
 
 /// A basis (orthonormal after the column scaling) of the row space of the

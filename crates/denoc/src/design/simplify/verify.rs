@@ -38,7 +38,11 @@ pub struct Verification {
     pub exact_gravity: f64,
     /// Validation problems of the new model (errors and warnings), as `denoc check` words them.
     pub problems: Vec<String>,
-    /// All checks within [`MAX_VARIATION`], [`MAX_CORIOLIS`], [`MAX_GRAVITY`] and no problem.
+    /// The GIM variation accepted: [`MAX_VARIATION`], or the tolerance of a near-constant
+    /// target (whose Coriolis terms are then not required to vanish).
+    pub tolerance: f64,
+    /// All checks within the tolerance, [`MAX_CORIOLIS`] (constant targets), [`MAX_GRAVITY`]
+    /// and no problem.
     pub passed: bool,
 }
 
@@ -58,7 +62,7 @@ pub struct Verification {
 pub fn verify(robot: &Robot, target: SimplifyTarget, samples: usize, seed: u64) -> Result<Verification> {
     let joints: Vec<usize> = (0..robot.dof()).collect();
     let exact = analysis::exact_bounds(robot)?;
-    verify_with(robot, &exact, target, &Scope::new(robot, &joints, None)?, samples, seed)
+    verify_with(robot, &exact, target, &Scope::new(robot, &joints, None)?, samples, seed, None)
 }
 
 /// [`verify`] for what a partial target covers, with the arm's exact bounds computed by the
@@ -70,6 +74,7 @@ pub(super) fn verify_with(
     scope: &Scope,
     samples: usize,
     seed: u64,
+    tolerance: Option<f64>,
 ) -> Result<Verification> {
     let n = robot.dof();
     let mean = &exact.gim_mean;
@@ -131,9 +136,10 @@ pub(super) fn verify_with(
             format!("{level}: {} {}: {}", p.name, p.field, p.message)
         })
         .collect();
-    let passed = max_variation <= MAX_VARIATION
-        && exact_variation <= MAX_VARIATION
-        && max_coriolis <= MAX_CORIOLIS
+    let accepted = tolerance.unwrap_or(MAX_VARIATION);
+    let passed = max_variation <= accepted
+        && exact_variation <= accepted
+        && (tolerance.is_some() || max_coriolis <= MAX_CORIOLIS)
         && max_gravity <= MAX_GRAVITY
         && exact_gravity <= MAX_GRAVITY
         && problems.is_empty()
@@ -147,6 +153,7 @@ pub(super) fn verify_with(
         max_gravity,
         exact_gravity,
         problems,
+        tolerance: accepted,
         passed,
     })
 }

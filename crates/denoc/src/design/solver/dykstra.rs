@@ -30,11 +30,12 @@ impl Setup {
         let n_params = self.x0.len();
         let mut y = self.x0.clone();
         let mut incr = vec![V10::zeros(); self.sets.len()];
+        let mut lambda = vec![0.0; self.global.len()];
         let mut y_links = DVector::zeros(n_params);
         let (mut d, mut t) = (DVector::zeros(n_params), DVector::zeros(self.v.ncols()));
         let mut status = Status::IterationLimit;
         let (mut gap, mut gap_at_check, mut dual_at_check) = (f64::INFINITY, f64::INFINITY, 0.0);
-        let mut incr_at_check = vec![0.0; self.sets.len()];
+        let mut incr_at_check = vec![0.0; self.sets.len() + self.global.len()];
         // Gap at cycles W·2^i, to tell linear from sublinear convergence.
         let mut checkpoints: Vec<(usize, f64)> = Vec::new();
         let mut next_checkpoint = options.stall_window;
@@ -43,23 +44,27 @@ impl Setup {
             cycles += 1;
             let moved = dykstra_cycle(&self.sets, &mut y, &mut incr);
             y_links.copy_from(&y);
+            // the inequalities across links and the affine set are the "target side": how far
+            // they move the per-link point is the gap
+            let global = self.global_cycle(&mut y, &mut lambda);
             self.affine_project(&mut y, &mut d, &mut t);
-            gap = t.norm(); // ‖V t‖ = ‖t‖: V is orthonormal
+            gap = (t.norm_squared() + global).sqrt(); // ‖V t‖ = ‖t‖: V is orthonormal
             if converged(gap, moved, self.tol) {
                 status = Status::Converged;
                 break;
             }
             if cycles % options.stall_window == 0 {
-                let dual = self.dual_value(&y, &incr);
+                let dual = self.dual_value(&y, &incr, &lambda);
                 if gap <= self.tol {
-                    let worst = (0..problem.n_links()).map(|k| self.violation(k, &y)).fold(0.0, f64::max);
+                    let worst =
+                        (0..problem.n_links()).map(|k| self.violation(k, &y)).fold(self.global_violation(&y), f64::max);
                     let lower_bound = (2.0 * dual.max(0.0)).sqrt();
                     if certified(gap, worst, (&y - &self.x0).norm(), lower_bound, self.tol) {
                         status = Status::Converged;
                         break;
                     }
                 }
-                let now: Vec<f64> = incr.iter().map(|p| p.norm()).collect();
+                let now: Vec<f64> = incr.iter().map(|p| p.norm()).chain(lambda.iter().copied()).collect();
                 let remaining = options.max_cycles.saturating_sub(cycles);
                 let unwound = unwinding(&now, &incr_at_check, self.tol, options.stall_window, remaining);
                 let window = Window { cycles, gap, gap_before: gap_at_check, dual_growth: dual - dual_at_check };
@@ -81,13 +86,13 @@ impl Setup {
         if !self.consistent {
             status = Status::InconsistentConstraints;
         }
-        self.finish(problem, Run { status, y, y_links, incr, cycles, gap })
+        self.finish(problem, Run { status, y, y_links, incr, lambda, cycles, gap })
     }
 
     /// Polish and report: project onto the affine set once more (from the affine point:
     /// idempotent up to rounding) and the per-link side exactly onto each link's set.
     fn finish(&self, problem: &DesignProblem, run: Run) -> Solution {
-        let Run { mut status, mut y, y_links, incr, cycles, gap } = run;
+        let Run { mut status, mut y, y_links, incr, lambda, cycles, gap } = run;
         let (mut d, mut t) = (DVector::zeros(y.len()), DVector::zeros(self.v.ncols()));
         self.affine_project(&mut y, &mut d, &mut t);
         let mut y_real = y_links.clone();
@@ -98,12 +103,13 @@ impl Setup {
         }
         if status == Status::Converged {
             // A converged run that still violates a link set beyond the tolerance is not done.
-            let worst = (0..problem.n_links()).map(|k| self.violation(k, &y)).fold(0.0, f64::max);
+            let worst = (0..problem.n_links()).map(|k| self.violation(k, &y)).fold(self.global_violation(&y), f64::max);
             if worst > PIN_FACTOR * self.tol {
                 status = Status::IterationLimit;
             }
         }
-        let dual = self.dual_value(&y, &incr);
+        let dual = self.dual_value(&y, &incr, &lambda);
+        let inequality_violation = self.global_violation(&y);
         let pi = self.to_pi(&y);
         let pi_realizable = self.to_pi(&y_real);
         let links =
@@ -121,6 +127,7 @@ impl Setup {
             gap,
             tolerance: self.tol,
             rank: self.v.ncols(),
+            inequality_violation,
         }
     }
 }
@@ -133,6 +140,8 @@ struct Run {
     /// The per-link point of the last cycle.
     y_links: DVector<f64>,
     incr: Vec<V10>,
+    /// The multiples of the inequalities' increments.
+    lambda: Vec<f64>,
     cycles: usize,
     gap: f64,
 }

@@ -257,6 +257,9 @@ pub struct Solution {
     /// Close to `distance` when converged (a certificate of optimality); growing without
     /// bound with the cycles when the sets do not meet.
     pub distance_lower_bound: f64,
+    /// Largest violation of [`DesignProblem::inequalities`] at `pi` (scaled units; 0 when
+    /// they hold or there are none).
+    pub inequality_violation: f64,
 }
 
 impl Solution {
@@ -272,7 +275,9 @@ impl Solution {
         match self.status {
             Status::Converged => true,
             Status::IterationLimit => {
-                self.gap <= self.tolerance && self.links.iter().all(|l| l.violation <= PIN_FACTOR * self.tolerance)
+                self.gap <= self.tolerance
+                    && self.inequality_violation <= PIN_FACTOR * self.tolerance
+                    && self.links.iter().all(|l| l.violation <= PIN_FACTOR * self.tolerance)
             }
             _ => false,
         }

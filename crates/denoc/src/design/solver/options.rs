@@ -225,6 +225,9 @@ pub struct DesignProblem {
     pub pi0: DVector<f64>,
     /// Per-link options (one per link).
     pub links: Vec<LinkOptions>,
+    /// Inequalities `aᵀπ ≤ β` across links (a: 10 per link), e.g. bounds on Fourier
+    /// coefficients of a near-constant target. None by default.
+    pub inequalities: Vec<(DVector<f64>, f64)>,
 }
 
 impl DesignProblem {
@@ -267,7 +270,7 @@ impl DesignProblem {
             .enumerate()
             .map(|(k, s)| LinkOptions::new(format!("link {}", k + 1), s.unwrap_or(fallback)))
             .collect();
-        Ok(DesignProblem { a, b, pi0, links })
+        Ok(DesignProblem { a, b, pi0, links, inequalities: Vec::new() })
     }
     /// Number of links.
     pub fn n_links(&self) -> usize {

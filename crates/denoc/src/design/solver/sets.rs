@@ -167,6 +167,8 @@ pub(super) struct Setup {
     pub(super) gain_floors: Vec<Option<Matrix4<f64>>>,
     /// Unguarded half-spaces per link, scaled.
     pub(super) half_spaces: Vec<Vec<(Constraint, V10, f64)>>,
+    /// The inequalities across links in x coordinates: unit normal g, guarded and unguarded β.
+    pub(super) global: Vec<(DVector<f64>, f64, f64)>,
     pub(super) tol: f64,
 }
 
@@ -277,7 +279,27 @@ impl Setup {
             gain_floors.push(gain);
             half_spaces.push(hs);
         }
-        Ok(Setup { q_inv, x0, v, x_p, consistent, sets, floors, gain_floors, half_spaces, tol })
+        let mut global = Vec::with_capacity(problem.inequalities.len());
+        for (i, (a, beta)) in problem.inequalities.iter().enumerate() {
+            if a.len() != n_params || !beta.is_finite() || a.iter().any(|x| !x.is_finite()) {
+                return Err(Error::InvalidOption {
+                    what: format!("inequality {} of the design problem", i + 1),
+                    value: format!("{} coefficients, bound {beta}", a.len()),
+                    reason: format!("needs {n_params} finite coefficients (10 per link) and a finite bound"),
+                });
+            }
+            // aᵀπ = Σₖ aₖᵀ Q⁻¹ₖ xₖ: g = (Q⁻ᵀₖ aₖ)ₖ, normalized
+            let mut g = DVector::zeros(n_params);
+            for k in 0..n {
+                let gk = q_inv[k].transpose() * a.fixed_rows::<10>(10 * k);
+                g.fixed_rows_mut::<10>(10 * k).copy_from(&gk);
+            }
+            let norm = g.norm();
+            if norm > 0.0 {
+                global.push((g / norm, beta / norm - guard, beta / norm));
+            }
+        }
+        Ok(Setup { q_inv, x0, v, x_p, consistent, sets, floors, gain_floors, half_spaces, global, tol })
     }
 
     pub(super) fn affine_project(&self, y: &mut DVector<f64>, d: &mut DVector<f64>, t: &mut DVector<f64>) {
@@ -297,9 +319,13 @@ impl Setup {
     /// increment (`⟨p, floor⟩` for a cone, `β⟨p, g⟩` for a half-space, `⟨p_A, x_p⟩` for the
     /// affine set). Weak duality: every point of the (guarded) intersection is at least
     /// √(2D) from x₀.
-    pub(super) fn dual_value(&self, y: &DVector<f64>, incr: &[V10]) -> f64 {
+    pub(super) fn dual_value(&self, y: &DVector<f64>, incr: &[V10], lambda: &[f64]) -> f64 {
         let mut p_affine = &self.x0 - y;
         let mut support = 0.0;
+        for ((g, beta, _), &l) in self.global.iter().zip(lambda) {
+            p_affine.axpy(-l, g, 1.0);
+            support += beta * l;
+        }
         for (set, p) in self.sets.iter().zip(incr) {
             let r = 10 * set.link;
             let mut block = p_affine.fixed_rows_mut::<10>(r);
@@ -324,6 +350,29 @@ impl Setup {
 
     fn block_x(x: &DVector<f64>, k: usize) -> V10 {
         x.fixed_rows::<10>(10 * k).into_owned()
+    }
+
+    /// Largest violation of the (unguarded) inequalities across links at x (0 when all hold).
+    pub(super) fn global_violation(&self, x: &DVector<f64>) -> f64 {
+        self.global.iter().map(|(g, _, beta)| g.dot(x) - beta).fold(0.0, f64::max)
+    }
+
+    /// One pass over the inequalities across links, after the per-link sets: each increment
+    /// is a multiple λ ≥ 0 of its unit normal, so `z = y + λ g`, `λ ← max(gᵀz − β, 0)`,
+    /// `y ← z − λ g`. Returns the squared movement.
+    pub(super) fn global_cycle(&self, y: &mut DVector<f64>, lambda: &mut [f64]) -> f64 {
+        let mut moved = 0.0;
+        for ((g, beta, _), l) in self.global.iter().zip(lambda.iter_mut()) {
+            let excess = g.dot(y) + *l - beta;
+            let new = excess.max(0.0);
+            let step = *l - new;
+            if step != 0.0 {
+                y.axpy(step, g, 1.0);
+                moved += step * step;
+            }
+            *l = new;
+        }
+        moved
     }
 
     /// Largest violation of link k's (unguarded) constraints at x.

@@ -62,6 +62,8 @@ pub struct SimplifyOptions {
     pub material: Material,
     /// The counterweights' shape.
     pub shape: PartShape,
+    /// A near-constant target: the GIM variation accepted (relative).
+    pub tolerance: Option<f64>,
     /// Random configurations of the verification.
     pub samples: usize,
     /// Seed of every random sample.
@@ -88,6 +90,7 @@ impl Default for SimplifyOptions {
             envelope: Vec::new(),
             material: r.material,
             shape: r.shape,
+            tolerance: None,
             samples: r.samples,
             seed: r.seed,
         }
@@ -153,6 +156,7 @@ impl SimplifyOptions {
         req.envelope_radius = self.envelope_radius;
         req.material = self.material;
         req.shape = self.shape;
+        req.tolerance = self.tolerance;
         for e in &self.envelope {
             if e.link > posed {
                 return Err(refuse(

@@ -1,0 +1,120 @@
+//! The trade-off between constancy and added material: the least-cost design for a sweep of
+//! tolerances, from the original arm's variation down to exact constancy.
+
+use super::request::{targeted_joints, Scope};
+use super::{simplify, verify, SimplifyRequest};
+use crate::analysis;
+use crate::{Error, Result, Robot};
+use serde::Serialize;
+
+/// The tolerances of the sweep, as fractions of the original arm's GIM variation; the last
+/// point is exact constancy.
+pub const PARETO_FRACTIONS: [f64; 7] = [0.5, 0.25, 0.1, 0.05, 0.02, 0.01, 0.001];
+
+/// One point of the curve.
+/// Serialized as `{tolerance (null: exact), feasible, added_mass, reflected_inertia_increase,
+/// parts, variation}`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ParetoPoint {
+    /// The GIM variation accepted (relative), `None` for exactly constant.
+    pub tolerance: Option<f64>,
+    /// Whether a design meets it.
+    pub feasible: bool,
+    /// Added mass of the least-cost design meeting it (kg; `None` when infeasible).
+    pub added_mass: Option<f64>,
+    /// Increase of the inertia the motors see: the sum of the GIM diagonal's means, after
+    /// over before, minus 1 (`None` when infeasible).
+    pub reflected_inertia_increase: Option<f64>,
+    /// Parts of that design (0 when infeasible).
+    pub parts: usize,
+    /// The GIM variation the design achieves, bounded from its exact coefficients (relative).
+    pub variation: Option<f64>,
+}
+
+/// The original arm's GIM variation over the targeted elements (relative, from its exact
+/// coefficients), the start of the sweep.
+///
+/// # Errors
+/// As [`simplify`] for the request's partial target.
+pub fn original_variation(robot: &Robot, request: &SimplifyRequest) -> Result<f64> {
+    let work = match &request.lump {
+        Some(l) => robot.lumped(l.keep, &l.at)?,
+        None => robot.clone(),
+    };
+    let scope = Scope::new(&work, &targeted_joints(&work, request)?, Some(request))?;
+    let exact = analysis::exact_bounds(&work)?;
+    Ok(verify::verify_with(&work, &exact, request.target, &scope, 1, request.seed, None)?.exact_variation)
+}
+
+/// The least-cost design (least added mass) for each tolerance `v₀ · f`, f in
+/// [`PARETO_FRACTIONS`] (v₀ = [`original_variation`]), then for exact constancy: 8 points,
+/// loosest first. A design meeting a tolerance meets every looser one, so each point's cost
+/// is the least over the designs found for it and every tighter tolerance: the curve is
+/// monotone (a tighter tolerance never costs less).
+///
+/// # Errors
+/// [`Error::Conflict`] for a target without a constant GIM part; as [`simplify`].
+///
+/// ```
+/// use denoc::design::simplify::pareto;
+/// use denoc::design::{SimplifyRequest, SimplifyTarget};
+/// let robot = denoc::model::bundled("saha2006-fig3").unwrap();
+/// let curve = pareto(&robot, &SimplifyRequest::new(SimplifyTarget::CONSTANT)).unwrap();
+/// assert_eq!(curve.len(), 8);
+/// assert!(curve.last().unwrap().tolerance.is_none()); // exact constancy
+/// let mass: Vec<f64> = curve.iter().map(|p| p.added_mass.unwrap()).collect();
+/// assert!(mass.windows(2).all(|w| w[0] <= w[1])); // tighter never costs less
+/// assert!(mass[0] < 0.5 * mass[7]); // half the original's variation for less than half the mass
+/// ```
+pub fn pareto(robot: &Robot, request: &SimplifyRequest) -> Result<Vec<ParetoPoint>> {
+    if request.target.gim != super::GimTarget::Constant {
+        return Err(Error::Conflict {
+            what: "pareto".into(),
+            reason: format!(
+                "the trade-off is between a constant GIM and added material; the {} target",
+                request.target
+            ),
+        });
+    }
+    let v0 = original_variation(robot, request)?;
+    let tolerances: Vec<Option<f64>> =
+        PARETO_FRACTIONS.iter().map(|f| Some(f * v0)).chain(std::iter::once(None)).collect();
+    let mut points = Vec::with_capacity(tolerances.len());
+    for tolerance in tolerances {
+        let report = simplify(robot, &SimplifyRequest { tolerance, ..request.clone() })?;
+        points.push(match report.design() {
+            Some(d) => {
+                let sum = |i: usize| d.motor_inertia.iter().map(|m| m[i]).sum::<f64>();
+                ParetoPoint {
+                    tolerance,
+                    feasible: true,
+                    added_mass: Some(d.added_mass),
+                    reflected_inertia_increase: Some(sum(1) / sum(0) - 1.0),
+                    parts: d.parts().count(),
+                    variation: Some(d.verification.exact_variation),
+                }
+            }
+            None => ParetoPoint {
+                tolerance,
+                feasible: false,
+                added_mass: None,
+                reflected_inertia_increase: None,
+                parts: 0,
+                variation: None,
+            },
+        });
+    }
+    // a design for a tighter tolerance meets the looser ones: carry the cheapest outwards
+    for i in (0..points.len().saturating_sub(1)).rev() {
+        let tighter = points[i + 1].clone();
+        let cheaper = match (points[i].added_mass, tighter.added_mass) {
+            (Some(a), Some(b)) => b < a,
+            (None, Some(_)) => true,
+            _ => false,
+        };
+        if cheaper {
+            points[i] = ParetoPoint { tolerance: points[i].tolerance, ..tighter };
+        }
+    }
+    Ok(points)
+}

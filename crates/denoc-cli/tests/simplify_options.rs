@@ -332,8 +332,9 @@ fn material_is_only_added_unless_free_is_given() {
     let small = j["reasons"].as_array().unwrap().iter().find(|r| r["kind"] == "envelopes_too_small").unwrap();
     let growth = small["growth"].as_f64().unwrap();
     assert!(growth > 1.0 && growth < 2.0, "{small}");
-    let text = denoc(["simplify", "panda", "--target", "balanced"]).expect_code(1).stdout;
-    assert!(text.contains("growing every envelope's cross-section 1.2"), "{text}");
+    let text =
+        denoc(["simplify", "saha2006-fig3", "--target", "constant", "--envelope-radius", "0.1"]).expect_code(1).stdout;
+    assert!(text.contains("growing every envelope's cross-section 2."), "{text}");
     let alts = j["alternatives"].as_array().unwrap();
     let free = alts.iter().find(|a| a["options"].as_str().is_some_and(|o| o.ends_with("--free"))).unwrap();
     assert_eq!(free["verified"], true, "{free}");

@@ -155,7 +155,7 @@ fn fig3_in_tight_capsules_says_how_much_they_must_grow() {
         })
         .expect("the envelopes are named as the reason");
     assert!(growth > 2.0 && growth < 2.6, "growth {growth}");
-    // the smallest growth is enough, 10 % less is not (bisected to 2 %)
+    // the smallest growth is enough, 10 % less is not (bisected to 5 %)
     let grown = SimplifyRequest { envelope_radius: Some(0.1 * growth), ..tight.clone() };
     let d = design(&robot, &grown);
     assert_parts_inside_and_exact(&robot, &d);

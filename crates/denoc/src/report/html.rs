@@ -53,6 +53,77 @@ fn figures_block(out: &mut String, charts: &[LineChart]) -> Result<()> {
     Ok(())
 }
 
+/// Section: the summary of a comparison — the verdict on each arm, and the price of going
+/// from the first arm to the second ([`crate::design::price`]).
+fn summary(out: &mut String, data: &ReportData<'_>) {
+    let Some(price) = &data.price else { return };
+    out.push_str("<h2>Summary</h2>\n");
+    let verdicts: Vec<String> = data
+        .arms
+        .iter()
+        .zip(&data.analyses)
+        .map(|(arm, analysis)| {
+            let verdict = match analysis {
+                Ok(a) => {
+                    let varying = a.elements.iter().filter(|e| e.value.class.as_str() == "varying").count();
+                    if varying == 0 {
+                        "its GIM is constant: no Coriolis or centrifugal terms, each motor sees a fixed inertia"
+                            .to_string()
+                    } else {
+                        format!("{varying} of {} GIM elements vary with the configuration", a.elements.len())
+                    }
+                }
+                Err(_) => "not analysed".to_string(),
+            };
+            format!("<li><b>{}</b>: {verdict}</li>", xml_escape(arm.name()))
+        })
+        .collect();
+    let _ = writeln!(out, "<ul>{}</ul>", verdicts.join(""));
+    let _ = writeln!(
+        out,
+        "<h3>The price</h3><p class=\"note\">From {} to {}: added mass {} kg ({}); the first natural frequency under \
+         the first arm's PD gains {} Hz → {} Hz. Per joint, over {} seeded configurations (holding torque: the largest \
+         sampled |g_i|, and its bound from the exact Fourier coefficients); the demo move tracked by both arms with the \
+         first arm's gains.</p>",
+        xml_escape(data.arms[0].name()),
+        xml_escape(data.arms[1].name()),
+        num(price.added_mass),
+        price.added_mass_per_link.iter().enumerate().map(|(k, m)| format!("link {}: {}", k + 1, num(*m))).collect::<Vec<_>>().join(", "),
+        num(price.natural_frequency.before),
+        num(price.natural_frequency.after),
+        price.samples
+    );
+    let r = &price.reflected_inertia;
+    let pair =
+        |v: &crate::design::BeforeAfter<Vec<f64>>, i: usize| format!("{} → {}", num(v.before[i]), num(v.after[i]));
+    let range = |x: &crate::design::Range| format!("{} ({} to {})", num(x.mean), num(x.min), num(x.max));
+    let rows: Vec<(bool, Vec<String>)> = (0..r.before.len())
+        .map(|i| {
+            let mut row = vec![
+                (i + 1).to_string(),
+                range(&r.before[i]),
+                range(&r.after[i]),
+                pair(&price.holding_torque, i),
+                pair(&price.holding_torque_bound, i),
+            ];
+            if let (Some(peak), Some(rms)) = (&price.demo_peak_torque, &price.demo_rms_torque) {
+                row.push(pair(peak, i));
+                row.push(pair(rms, i));
+            }
+            (false, row)
+        })
+        .collect();
+    let mut head: Vec<String> =
+        ["joint", "motor inertia before: mean (min to max)", "after", "holding torque", "its bound"]
+            .map(String::from)
+            .to_vec();
+    if price.demo_peak_torque.is_some() {
+        head.push("demo peak torque".into());
+        head.push("demo RMS torque".into());
+    }
+    table(out, &head, &rows);
+}
+
 /// Section: the models, and what changed per link.
 fn models(out: &mut String, data: &ReportData<'_>) {
     out.push_str("<h2>Models</h2>\n");
@@ -84,6 +155,14 @@ fn models(out: &mut String, data: &ReportData<'_>) {
         .map(|s| s.to_string())
         .collect();
     let arrow = |a: String, b: String| if a == b { a } else { format!("{a} → {b}") };
+    // rounding noise (below 1e-12 of its column's largest magnitude) shows as 0
+    let column_scale =
+        |f: &dyn Fn(&super::LinkChange) -> Vec<f64>| changes.iter().flat_map(f).map(f64::abs).fold(0.0, f64::max);
+    let com_scale = column_scale(&|c| c.com.concat());
+    let inertia_scale = column_scale(&|c| c.inertia.concat());
+    let clean = |v: &[f64], scale: f64| -> Vec<f64> {
+        v.iter().map(|&x| if x.abs() < 1e-12 * scale { 0.0 } else { x }).collect()
+    };
     let rows: Vec<(bool, Vec<String>)> = changes
         .iter()
         .map(|c| {
@@ -92,8 +171,8 @@ fn models(out: &mut String, data: &ReportData<'_>) {
                 vec![
                     format!("{} {}", c.link + 1, xml_escape(&c.name)),
                     arrow(num(c.mass[0]), num(c.mass[1])),
-                    arrow(triple(&c.com[0]), triple(&c.com[1])),
-                    arrow(triple(&c.inertia[0]), triple(&c.inertia[1])),
+                    arrow(triple(&clean(&c.com[0], com_scale)), triple(&clean(&c.com[1], com_scale))),
+                    arrow(triple(&clean(&c.inertia[0], inertia_scale)), triple(&clean(&c.inertia[1], inertia_scale))),
                 ],
             )
         })
@@ -319,6 +398,7 @@ pub fn page(data: &ReportData<'_>) -> Result<String> {
          angles in radians, joints numbered from 1 (base). Self-contained: no scripts, no external resources.</p>",
         env!("CARGO_PKG_VERSION")
     );
+    summary(&mut out, data);
     models(&mut out, data);
     gim(&mut out, data)?;
     conditions(&mut out, data);

@@ -215,6 +215,10 @@ pub struct ReportData<'a> {
     /// The exact (Fourier) analysis of every arm with its conditions for a constant GIM
     /// ([`crate::analysis::analyze`]); the error text when an arm is too large for it.
     pub analyses: Vec<std::result::Result<crate::analysis::Analysis, String>>,
+    /// The price of going from the first arm to the second ([`crate::design::price`]: added
+    /// mass, motor inertia, holding and demo torques, first natural frequency), when there are
+    /// two with the same kinematics.
+    pub price: Option<crate::design::Price>,
     /// The settings used.
     pub options: ReportOptions,
 }
@@ -246,7 +250,26 @@ pub fn build<'a>(first: &'a Robot, other: Option<&'a Robot>, options: &ReportOpt
     let analysis_options = crate::analysis::AnalyzeOptions { conditions: true, ..Default::default() };
     let analyses =
         arms.iter().map(|a| crate::analysis::analyze(a, &analysis_options).map_err(|e| e.to_string())).collect();
-    Ok(ReportData { arms, nominal, demo, sweeps, ranges, changes, tracking, steps, analyses, options: options.clone() })
+    let price_options = crate::design::PriceOptions {
+        samples: options.range_samples.clamp(1, crate::design::simplify::MAX_SAMPLES),
+        seed: options.seed,
+        demo: true,
+    };
+    // arms with other kinematics (a comparison needs only the same joints) have no price
+    let price = other.and_then(|o| crate::design::price(first, o, &price_options).ok());
+    Ok(ReportData {
+        arms,
+        nominal,
+        demo,
+        sweeps,
+        ranges,
+        changes,
+        tracking,
+        steps,
+        analyses,
+        price,
+        options: options.clone(),
+    })
 }
 
 /// The report on `first` (compared with `other`) as one self-contained HTML page: UTF-8, inline

@@ -179,9 +179,9 @@ struct Evidence {
     free_alternative: Option<Design>,
     /// Links whose added material no parts could build in the last round (gain-only).
     unbuildable: Vec<(usize, Unbuildable)>,
-    /// The smallest growth of every envelope that makes the gain-only mode feasible, when the
-    /// envelopes hold it.
-    envelope_growth: Option<f64>,
+    /// The gain-only problem the envelopes held (for the growth search, done only when the
+    /// outcome is infeasible).
+    held_problem: Option<DesignProblem>,
 }
 
 /// The solver runs of both modes (module documentation, step 3).
@@ -237,7 +237,7 @@ fn search(work: &Robot, request: &SimplifyRequest, scope: &Scope) -> Result<Sear
                     }
                 }
                 if round == 0 && mode == DesignMode::GainOnly && held_by_envelopes(&evidence) {
-                    evidence.envelope_growth = envelope_growth(work, request, &problem, &envelopes)?;
+                    evidence.held_problem = Some(problem.clone());
                 }
                 break;
             };
@@ -348,10 +348,13 @@ fn held_by_envelopes(evidence: &Evidence) -> bool {
             || evidence.unbuildable.iter().any(|(_, u)| matches!(u, Unbuildable::OutsideEnvelope(_))))
 }
 
+/// The growth is bisected until its bounds are within this factor.
+const GROWTH_PRECISION: f64 = 1.05;
+
 /// Largest envelope growth searched.
 pub const MAX_ENVELOPE_GROWTH: f64 = 64.0;
 
-/// The smallest factor (to 2 %) on every envelope's cross-section ([`Envelope::grown`]) with
+/// The smallest factor (to 5 %) on every envelope's cross-section ([`Envelope::grown`]) with
 /// which the gain-only mode finds a design whose parts fit, or `None` up to
 /// [`MAX_ENVELOPE_GROWTH`]: doubling, then bisection in the logarithm.
 fn envelope_growth(
@@ -360,10 +363,11 @@ fn envelope_growth(
     problem: &DesignProblem,
     envelopes: &[Envelope],
 ) -> Result<Option<f64>> {
+    let probe = request;
     let fits = |g: f64| -> Result<bool> {
         let grown: Vec<Envelope> = envelopes.iter().map(|e| e.grown(g)).collect();
         let (mut log, mut evidence) = (Vec::new(), Evidence::default());
-        Ok(solve_mode(work, request, problem, DesignMode::GainOnly, &grown, &mut log, &mut evidence)?.is_some())
+        Ok(solve_mode(work, &probe, problem, DesignMode::GainOnly, &grown, &mut log, &mut evidence)?.is_some())
     };
     let (mut lo, mut hi) = (1.0, 2.0);
     while !fits(hi)? {
@@ -372,7 +376,7 @@ fn envelope_growth(
         }
         (lo, hi) = (hi, 2.0 * hi);
     }
-    while hi / lo > 1.02 {
+    while hi / lo > GROWTH_PRECISION {
         let mid = (lo * hi).sqrt();
         if fits(mid)? {
             hi = mid;
@@ -509,7 +513,11 @@ fn infeasible(
             if links.is_empty() {
                 links = evidence.blocking.clone();
             }
-            (links, evidence.envelope_growth)
+            let growth = match &evidence.held_problem {
+                Some(problem) => envelope_growth(work, request, problem, &envelopes(work, request)).ok().flatten(),
+                None => None,
+            };
+            (links, growth)
         }),
     };
     let mut reasons = reasons::reasons(work, request, parallel_axes, &blocked, &unbalanceable);

@@ -81,7 +81,7 @@ pub enum Reason {
         /// The links whose envelopes hold the design (0-based, named).
         links: Vec<NamedLink>,
         /// The smallest factor on every envelope's cross-section (capsule radius, box about
-        /// its centre) that makes the target feasible, to 2 %; `None` when none up to
+        /// its centre) that makes the target feasible, to 5 %; `None` when none up to
         /// [`super::MAX_ENVELOPE_GROWTH`] does.
         growth: Option<f64>,
     },

@@ -908,7 +908,7 @@ fn inequalities_across_links_hold_at_the_solution_and_only_when_active() {
     let sol = solve(&problem, &SolverOptions::default()).unwrap();
     assert_eq!(sol.status, Status::Converged, "{}", sol.explain());
     let hx = sol.pi[1] + sol.pi[11];
-    assert!(hx <= 0.3 + 1e-9 && hx >= 0.3 - 1e-6, "active: {hx}");
+    assert!((0.3 - 1e-6..=0.3 + 1e-9).contains(&hx), "active: {hx}");
     assert!(sol.inequality_violation <= sol.tolerance);
     // an inactive inequality changes nothing
     problem.inequalities[0].1 = 5.0;

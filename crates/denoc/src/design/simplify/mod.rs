@@ -363,11 +363,10 @@ fn envelope_growth(
     problem: &DesignProblem,
     envelopes: &[Envelope],
 ) -> Result<Option<f64>> {
-    let probe = request;
     let fits = |g: f64| -> Result<bool> {
         let grown: Vec<Envelope> = envelopes.iter().map(|e| e.grown(g)).collect();
         let (mut log, mut evidence) = (Vec::new(), Evidence::default());
-        Ok(solve_mode(work, &probe, problem, DesignMode::GainOnly, &grown, &mut log, &mut evidence)?.is_some())
+        Ok(solve_mode(work, request, problem, DesignMode::GainOnly, &grown, &mut log, &mut evidence)?.is_some())
     };
     let (mut lo, mut hi) = (1.0, 2.0);
     while !fits(hi)? {

@@ -22,7 +22,7 @@
 //!
 //! Added inertia without added mass (`m = 0`, `Σ ≠ 0`) is the limit of ever lighter masses
 //! ever farther apart and cannot be built; [`realize`] refuses it with an explanation. Bound
-//! the added material's reach ([`super::LinkOptions::added_reach`]) in the solver to exclude it.
+//! the added material's envelope ([`super::LinkOptions::envelope`]) in the solver to exclude it.
 
 use super::pseudo_inertia::symmetric_eigen;
 use super::pseudo_inertia::PseudoInertia;

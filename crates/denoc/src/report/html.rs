@@ -54,7 +54,7 @@ fn figures_block(out: &mut String, charts: &[LineChart]) -> Result<()> {
 }
 
 /// Section: the summary of a comparison — the verdict on each arm, and the price of going
-/// from the first arm to the second ([`crate::design::price`]).
+/// from the first arm to the second ([`crate::design::price()`]).
 fn summary(out: &mut String, data: &ReportData<'_>) {
     let Some(price) = &data.price else { return };
     out.push_str("<h2>Summary</h2>\n");

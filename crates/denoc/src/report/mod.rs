@@ -215,7 +215,7 @@ pub struct ReportData<'a> {
     /// The exact (Fourier) analysis of every arm with its conditions for a constant GIM
     /// ([`crate::analysis::analyze`]); the error text when an arm is too large for it.
     pub analyses: Vec<std::result::Result<crate::analysis::Analysis, String>>,
-    /// The price of going from the first arm to the second ([`crate::design::price`]: added
+    /// The price of going from the first arm to the second ([`crate::design::price()`]: added
     /// mass, motor inertia, holding and demo torques, first natural frequency), when there are
     /// two with the same kinematics.
     pub price: Option<crate::design::Price>,

@@ -233,3 +233,20 @@ fn fig3_near_constant_costs_less_than_constant_and_the_curve_is_monotone() {
     let bad = SimplifyRequest { tolerance: Some(0.1), ..SimplifyRequest::new(SimplifyTarget::DECOUPLED) };
     assert!(matches!(simplify(&robot, &bad), Err(denoc::Error::Conflict { .. })));
 }
+
+#[test]
+fn a_near_constant_target_too_large_for_the_solver_is_refused_up_front() {
+    // the iiwa's whole GIM has 20 510 non-constant Fourier coefficients: refused, naming the
+    // size and the limit, before any solve
+    let robot = model::bundled("iiwa").unwrap();
+    let request = SimplifyRequest { tolerance: Some(0.1), ..SimplifyRequest::new(SimplifyTarget::CONSTANT) };
+    match simplify(&robot, &request) {
+        Err(denoc::Error::TooLarge { size, limit, unit, .. }) => {
+            assert_eq!(
+                (size, limit, unit),
+                (20_510, denoc::design::simplify::MAX_NEAR_CONSTANT_COEFFICIENTS as u64, "coefficients")
+            );
+        }
+        other => panic!("{:?}", other.map(|r| r.is_feasible())),
+    }
+}

@@ -80,6 +80,7 @@ mod rows;
 mod verify;
 
 pub use alternatives::{Alternative, LumpedResult};
+pub use near::MAX_NEAR_CONSTANT_COEFFICIENTS;
 pub use outcome::{DesignMode, LinkChange, Outcome, Redesign, SimplifyReport, Udu};
 pub use pareto::{original_variation, pareto, ParetoPoint, PARETO_FRACTIONS};
 pub use reasons::{NamedLink, Reason};
@@ -211,6 +212,17 @@ fn search(work: &Robot, request: &SimplifyRequest, scope: &Scope) -> Result<Sear
         Some(x) => Some(near::NearConstant::new(work, request, scope, x)?),
         None => None,
     };
+    let capped;
+    let request = if near.is_some() {
+        let max_cycles = request.solver.max_cycles.min(near::NEAR_MAX_CYCLES);
+        capped = SimplifyRequest {
+            solver: crate::design::SolverOptions { max_cycles, ..request.solver.clone() },
+            ..request.clone()
+        };
+        &capped
+    } else {
+        request
+    };
     let envelopes = envelopes(work, request);
     let mut log = Vec::new();
     let mut evidence = Evidence::default();
@@ -226,7 +238,7 @@ fn search(work: &Robot, request: &SimplifyRequest, scope: &Scope) -> Result<Sear
             let solved = solve_mode(work, request, &problem, mode, &envelopes, &mut log, &mut evidence)?;
             let Some((parts, pi)) = solved else {
                 if let (Some(nc), Some(nearest)) = (&mut near, &evidence.nearest) {
-                    if round + 1 < near::ROUNDS && best.is_none() {
+                    if round == 0 && best.is_none() {
                         // share the budget as the nearest realizable point varies, at its scale,
                         // and try again
                         weights = Some(nc.reweighted(nearest));

@@ -10,8 +10,8 @@
 //! ([`crate::design::DesignProblem::inequalities`]). A fixed split is a sufficient condition
 //! (a convex inner approximation of the L1 ball). The first split follows the original arm's
 //! coefficients; it is improved over [`ROUNDS`] solves, each giving every coefficient a share
-//! in proportion to its size in the previous design (or, when a solve finds none, at the
-//! nearest realizable point; plus a floor) and scaling the budget by the ratio of the tolerance to the
+//! in proportion to its size in the previous design (or, when the first solve finds none,
+//! once at its nearest realizable point; plus a floor) and scaling the budget by the ratio of the tolerance to the
 //! variation the previous design achieved; the lightest verified design is kept. The verification bounds
 //! the variation from the design's own exact coefficients against X.
 
@@ -23,6 +23,16 @@ use nalgebra::{DMatrix, DVector};
 
 /// Solves of a near-constant target, each with the budget split and scaled anew.
 pub(super) const ROUNDS: usize = 6;
+
+/// The most Fourier coefficients a near-constant target may bound: each is two inequalities
+/// the solver projects onto in every cycle (cost ∝ coefficients × parameters × cycles), so
+/// the PUMA 560 (1820) and the UR5 (765) run in seconds, while a whole 7-joint arm (the
+/// Panda: 20 807) would take minutes and is refused up front.
+pub const MAX_NEAR_CONSTANT_COEFFICIENTS: usize = 4000;
+
+/// The solver's cycle cap for a near-constant target (each cycle also projects onto every
+/// coefficient bound).
+pub(super) const NEAR_MAX_CYCLES: usize = 20_000;
 
 /// The coefficient rows of the targeted elements and the variation budget.
 pub(super) struct NearConstant {
@@ -42,6 +52,16 @@ pub(super) struct NearConstant {
 impl NearConstant {
     pub(super) fn new(work: &Robot, request: &SimplifyRequest, scope: &Scope, tolerance: f64) -> Result<Self> {
         let groups = rows::coefficient_rows(work, request.target, scope)?;
+        let count: usize = groups.iter().map(|g| g.nrows()).sum();
+        if count > MAX_NEAR_CONSTANT_COEFFICIENTS {
+            return Err(crate::Error::TooLarge {
+                what: format!("the near-constant target of {}: its Fourier coefficients", work.name()),
+                size: count as u64,
+                limit: MAX_NEAR_CONSTANT_COEFFICIENTS as u64,
+                unit: "coefficients",
+                hint: Some("target fewer elements: --joints, --elements or --lump".into()),
+            });
+        }
         let mean = analysis::exact_bounds(work)?.gim_mean;
         let scale = scope.scale(&mean);
         Ok(NearConstant { groups, budget: tolerance * scale, inflation: 1.0, tolerance, scale })

@@ -29,6 +29,8 @@ pub struct Design {
     /// The arm given, and the keyword arguments as given (for pickling).
     input: Py<Robot>,
     kwargs: Py<PyDict>,
+    /// The library request the keyword arguments made (for `pareto`).
+    request: denoc::design::SimplifyRequest,
     /// The `--json` object as text.
     json: String,
 }
@@ -125,7 +127,7 @@ pub fn simplify<'py>(
     let report = py.detach(|| run_simplify(&a.robot, &request)).map_err(in_kwargs)?;
     let new = report.robot().map(|r| Py::new(py, Robot::from_robot(r.clone()))).transpose()?;
     let json = denoc::json::to_string(&to_json(&report)?).py()?;
-    Ok(Design { report, robot: new, input: arm.unbind(), kwargs: kwargs.to_dict(py)?.unbind(), json })
+    Ok(Design { report, robot: new, input: arm.unbind(), kwargs: kwargs.to_dict(py)?.unbind(), request, json })
 }
 
 /// The keyword argument a library setting or link field stands for (`envelope radius` →
@@ -386,6 +388,19 @@ impl Design {
     /// The same as JSON text.
     fn to_json(&self) -> &str {
         &self.json
+    }
+
+    /// The trade-off curve of this request (``denoc simplify --pareto``): the least-cost design
+    /// for 7 tolerances from half the original arm's GIM variation down to a thousandth, then
+    /// exact constancy — a list of 8 dicts, loosest first (``tolerance``, ``None`` for exact;
+    /// ``feasible``, ``added_mass``, ``reflected_inertia_increase``, ``parts``,
+    /// ``variation``), monotone in the added mass. Constant targets only (else
+    /// :class:`denoc.Error` with the reason).
+    fn pareto<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let arm = self.input.bind(py).get();
+        let points = py.detach(|| denoc::design::simplify::pareto(&arm.robot, &self.request)).map_err(in_kwargs)?;
+        let text = serde_json::to_string(&points).map_err(|e| errors::option("pareto", "", &e.to_string()))?;
+        py.import("json")?.getattr("loads")?.call1((text,))
     }
 
     /// Pickle support: keep the arm given and the keyword arguments, and run the (seeded)

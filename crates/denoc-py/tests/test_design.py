@@ -72,6 +72,16 @@ def test_the_parts_are_the_bill_of_materials_and_the_price_is_in_the_dict(consta
     assert price["natural_frequency"]["after"] > 0
 
 
+def test_the_trade_off_curve_is_monotone(constant):
+    curve = constant.pareto()
+    assert len(curve) == 8 and curve[-1]["tolerance"] is None
+    mass = [p["added_mass"] for p in curve]
+    assert all(a <= b for a, b in zip(mass, mass[1:]))
+    assert abs(mass[-1] - constant.added_mass) <= 1e-9 * constant.added_mass
+    with pytest.raises(denoc.Error):
+        denoc.simplify("saha2006-fig3", target="decoupled").pareto()
+
+
 def test_capsule_envelopes_and_their_growth(fig3):
     tight = denoc.simplify(fig3, envelope_radius=0.1)
     assert not tight.feasible

@@ -398,8 +398,8 @@ impl Design {
     /// :class:`denoc.Error` with the reason).
     fn pareto<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let arm = self.input.bind(py).get();
-        let points = py.detach(|| denoc::design::simplify::pareto(&arm.robot, &self.request)).map_err(in_kwargs)?;
-        let text = serde_json::to_string(&points).map_err(|e| errors::option("pareto", "", &e.to_string()))?;
+        let curve = py.detach(|| denoc::design::simplify::pareto(&arm.robot, &self.request)).map_err(in_kwargs)?;
+        let text = serde_json::to_string(&curve.points).map_err(|e| errors::option("pareto", "", &e.to_string()))?;
         py.import("json")?.getattr("loads")?.call1((text,))
     }
 

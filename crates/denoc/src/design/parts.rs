@@ -165,10 +165,10 @@ impl Part {
         let w = u.cross(&v);
         Mat3::from_cols(Vec3::new(u.x, u.y, u.z), Vec3::new(v.x, v.y, v.z), Vec3::new(w.x, w.y, w.z))
     }
-    /// The part's inertia about its own centre (kg·m², link frame).
-    pub fn inertia(&self) -> Sym3 {
+    /// The part's principal moments about its centre along (axis, second, third) (kg·m²).
+    fn principal_inertia(&self) -> [f64; 3] {
         let m = self.mass;
-        let local = match &self.solid {
+        match &self.solid {
             Solid::Block { size: [a, b, c], .. } => {
                 [m * (b * b + c * c) / 12.0, m * (a * a + c * c) / 12.0, m * (a * a + b * b) / 12.0]
             }
@@ -176,9 +176,12 @@ impl Part {
                 let t = m * (3.0 * radius * radius + length * length) / 12.0;
                 [m * radius * radius / 2.0, t, t]
             }
-        };
+        }
+    }
+    /// The part's inertia about its own centre (kg·m², link frame).
+    pub fn inertia(&self) -> Sym3 {
         let r = to_na(&self.rotation());
-        let i = r * Matrix3::from_diagonal(&Vector3::from(local)) * r.transpose();
+        let i = r * Matrix3::from_diagonal(&Vector3::from(self.principal_inertia())) * r.transpose();
         Sym3::new(i[(0, 0)], i[(1, 1)], i[(2, 2)], i[(0, 1)], i[(0, 2)], i[(1, 2)])
     }
     /// The part as a body: its pseudo-inertia in the link frame.
@@ -227,25 +230,25 @@ impl Part {
     /// block's frame along its edges, a cylinder's with z along its axis.
     pub fn attachment(&self, name: String) -> crate::model::urdf::Attachment {
         use crate::model::urdf::{Attachment, Geometry};
-        let m = self.mass;
-        let r = self.rotation();
+        let (r, [axial, second, third]) = (self.rotation(), self.principal_inertia());
         let (rotation, inertia, geometry) = match &self.solid {
-            Solid::Block { size: [a, b, c], .. } => (
-                r,
-                [m * (b * b + c * c) / 12.0, m * (a * a + c * c) / 12.0, m * (a * a + b * b) / 12.0],
-                Geometry::Box([*a, *b, *c]),
+            Solid::Block { size, .. } => (r, [axial, second, third], Geometry::Box(*size)),
+            // columns (second, third, axis): z along the axis, still a rotation
+            Solid::Cylinder { radius, length } => (
+                Mat3::from_cols(r.col(1), r.col(2), r.col(0)),
+                [second, third, axial],
+                Geometry::Cylinder { radius: *radius, length: *length },
             ),
-            Solid::Cylinder { radius, length } => {
-                let t = m * (3.0 * radius * radius + length * length) / 12.0;
-                // columns (second, third, axis): z along the axis, still a rotation
-                (
-                    Mat3::from_cols(r.col(1), r.col(2), r.col(0)),
-                    [t, t, m * radius * radius / 2.0],
-                    Geometry::Cylinder { radius: *radius, length: *length },
-                )
-            }
         };
-        Attachment { link: self.link, name, mass: m, position: self.position.clone(), rotation, inertia, geometry }
+        Attachment {
+            link: self.link,
+            name,
+            mass: self.mass,
+            position: self.position.clone(),
+            rotation,
+            inertia,
+            geometry,
+        }
     }
     /// The shape's name: `block` or `cylinder`.
     pub fn shape(&self) -> &'static str {

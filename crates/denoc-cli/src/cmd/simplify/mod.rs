@@ -208,23 +208,19 @@ pub fn run(robot: &Robot, args: &SimplifyArgs) -> anyhow::Result<bool> {
         let parts: Vec<_> = d.parts().cloned().collect();
         denoc::file::write_atomic(path, denoc::design::bom_csv(&parts).as_bytes())?;
     }
-    let curve = if args.pareto {
-        let v0 = denoc::design::simplify::original_variation(robot, &request).map_err(flagged)?;
-        Some((v0, denoc::design::simplify::pareto(robot, &request).map_err(flagged)?))
-    } else {
-        None
-    };
+    let curve =
+        if args.pareto { Some(denoc::design::simplify::pareto(robot, &request).map_err(flagged)?) } else { None };
     if args.json {
         let mut j = to_json(&report, written.as_deref())?;
-        if let Some((v0, points)) = &curve {
-            j["pareto"] = serde_json::to_value(points)?;
-            j["original_variation"] = (*v0).into();
+        if let Some(curve) = &curve {
+            j["pareto"] = serde_json::to_value(&curve.points)?;
+            j["original_variation"] = curve.original_variation.into();
         }
         println!("{}", denoc::json::to_string(&j)?);
     } else {
         print!("{}", render(robot, &args.model, &report, written.as_deref(), args.out.as_deref()));
-        if let Some((v0, points)) = &curve {
-            print!("{}", text::pareto_text(*v0, points));
+        if let Some(curve) = &curve {
+            print!("{}", text::pareto_text(curve));
         }
     }
     Ok(report.is_feasible())

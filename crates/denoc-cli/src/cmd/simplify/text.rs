@@ -320,10 +320,10 @@ fn indent(text: &str) -> String {
 }
 
 /// The trade-off curve of `--pareto`.
-pub(super) fn pareto_text(v0: f64, points: &[denoc::design::simplify::ParetoPoint]) -> String {
+pub(super) fn pareto_text(curve: &denoc::design::simplify::Pareto) -> String {
     let s = format!(
         "\ntrade-off (least added mass for each GIM variation accepted; the original varies by {}):\n",
-        num(v0)
+        num(curve.original_variation)
     );
     let mut t = Table::new(&[
         ("tolerance", Align::Right),
@@ -332,7 +332,7 @@ pub(super) fn pareto_text(v0: f64, points: &[denoc::design::simplify::ParetoPoin
         ("parts", Align::Right),
         ("variation reached", Align::Right),
     ]);
-    for p in points {
+    for p in &curve.points {
         t.row(vec![
             p.tolerance.map_or("exact".to_string(), num),
             p.added_mass.map_or("infeasible".to_string(), num),

@@ -82,7 +82,7 @@ mod verify;
 pub use alternatives::{Alternative, LumpedResult};
 pub use near::MAX_NEAR_CONSTANT_COEFFICIENTS;
 pub use outcome::{DesignMode, LinkChange, Outcome, Redesign, SimplifyReport, Udu};
-pub use pareto::{original_variation, pareto, ParetoPoint, PARETO_FRACTIONS};
+pub use pareto::{pareto, Pareto, ParetoPoint, PARETO_FRACTIONS};
 pub use reasons::{NamedLink, Reason};
 pub use request::{
     AlternativeRequest, GimTarget, LinkRule, Lump, SimplifyRequest, SimplifyTarget, MAX_SAMPLES, REACH_FACTOR,
@@ -139,8 +139,8 @@ pub fn simplify(robot: &Robot, request: &SimplifyRequest) -> Result<SimplifyRepo
         .map(|p| (p.joints[0], p.joints[1]))
         .filter(|&(i, j)| scope.pairs.contains(&(j, i)))
         .collect();
-    let search = search(&work, request, &scope)?;
     let original = analysis::exact_bounds(&work)?;
+    let search = search(&work, request, &scope, &original)?;
     let outcome = match search.found {
         Some((mode, design)) => feasible(robot, &work, &original, request, mode, design)?,
         None => infeasible(robot, &work, &original, request, &scope, &parallel_axes, search.evidence)?,
@@ -200,7 +200,7 @@ const PART_ROUNDS: usize = 8;
 /// is the design (a free one only with [`SimplifyRequest::allow_free`], else it is kept as an
 /// alternative). When the envelopes hold the gain-only mode, the smallest growth of every
 /// envelope that lets it through is searched for the reason.
-fn search(work: &Robot, request: &SimplifyRequest, scope: &Scope) -> Result<Search> {
+fn search(work: &Robot, request: &SimplifyRequest, scope: &Scope, original: &analysis::ExactBounds) -> Result<Search> {
     let pi0 = robot_parameters(work);
     let target_rows = rows::target_rows(work, request.target, scope, request.tolerance.is_some())?;
     let (rule_a, rule_b) = rows::rule_rows(work, &request.links);
@@ -209,7 +209,7 @@ fn search(work: &Robot, request: &SimplifyRequest, scope: &Scope) -> Result<Sear
         DVector::from_iterator(a.nrows(), std::iter::repeat_n(0.0, target_rows.nrows()).chain(rule_b.iter().copied()));
     let base = DesignProblem::new(a, b, pi0.clone())?;
     let mut near = match request.tolerance {
-        Some(x) => Some(near::NearConstant::new(work, request, scope, x)?),
+        Some(x) => Some(near::NearConstant::new(work, request, scope, x, &original.gim_mean)?),
         None => None,
     };
     let capped;

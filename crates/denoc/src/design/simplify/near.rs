@@ -17,7 +17,6 @@
 
 use super::request::Scope;
 use super::{rows, SimplifyRequest};
-use crate::analysis;
 use crate::{Result, Robot};
 use nalgebra::{DMatrix, DVector};
 
@@ -38,8 +37,6 @@ pub(super) const NEAR_MAX_CYCLES: usize = 20_000;
 pub(super) struct NearConstant {
     /// One matrix per element: its non-constant coefficients as rows (10 columns per link).
     groups: Vec<DMatrix<f64>>,
-    /// `X · max|M̄|` of the original arm (kg·m²).
-    budget: f64,
     /// The factor on the budget: the split is conservative and the redesign's own `max|M̄|`
     /// differs from the original's, so after each verified design the budget is scaled by
     /// the ratio of the tolerance to the variation achieved (a little less).
@@ -50,7 +47,14 @@ pub(super) struct NearConstant {
 }
 
 impl NearConstant {
-    pub(super) fn new(work: &Robot, request: &SimplifyRequest, scope: &Scope, tolerance: f64) -> Result<Self> {
+    /// `mean`: the original arm's mean GIM (its exact constant coefficients).
+    pub(super) fn new(
+        work: &Robot,
+        request: &SimplifyRequest,
+        scope: &Scope,
+        tolerance: f64,
+        mean: &DMatrix<f64>,
+    ) -> Result<Self> {
         let groups = rows::coefficient_rows(work, request.target, scope)?;
         let count: usize = groups.iter().map(|g| g.nrows()).sum();
         if count > MAX_NEAR_CONSTANT_COEFFICIENTS {
@@ -62,9 +66,7 @@ impl NearConstant {
                 hint: Some("target fewer elements: --joints, --elements or --lump".into()),
             });
         }
-        let mean = analysis::exact_bounds(work)?.gim_mean;
-        let scale = scope.scale(&mean);
-        Ok(NearConstant { groups, budget: tolerance * scale, inflation: 1.0, tolerance, scale })
+        Ok(NearConstant { groups, inflation: 1.0, tolerance, scale: scope.scale(mean) })
     }
 
     /// After a design whose exact variation is `achieved`: scale the budget towards the
@@ -73,6 +75,11 @@ impl NearConstant {
         if achieved > 0.0 && achieved.is_finite() {
             self.inflation = (self.inflation * 0.97 * self.tolerance / achieved).clamp(0.05, 20.0);
         }
+    }
+
+    /// The variation budget `X · max|M̄|` of the original arm, scaled (kg·m²).
+    fn budget(&self) -> f64 {
+        self.tolerance * self.scale * self.inflation
     }
 
     /// After a solve that found nothing: the tolerance is relative to the design's own
@@ -90,7 +97,7 @@ impl NearConstant {
         for (g, w) in self.groups.iter().zip(weights) {
             for (k, wk) in w.iter().enumerate() {
                 let row: DVector<f64> = g.row(k).transpose();
-                let t = wk * self.budget * self.inflation;
+                let t = wk * self.budget();
                 out.push((row.clone(), t));
                 out.push((-row, t));
             }
@@ -105,7 +112,7 @@ impl NearConstant {
             .iter()
             .map(|g| {
                 let n = g.nrows().max(1) as f64;
-                let c: Vec<f64> = (g * pi).iter().map(|x| x.abs() / (self.budget * self.inflation) + 0.1 / n).collect();
+                let c: Vec<f64> = (g * pi).iter().map(|x| x.abs() / self.budget() + 0.1 / n).collect();
                 let total: f64 = c.iter().sum();
                 c.iter().map(|x| x / total).collect()
             })

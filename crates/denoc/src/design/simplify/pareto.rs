@@ -31,12 +31,20 @@ pub struct ParetoPoint {
     pub variation: Option<f64>,
 }
 
+/// The curve: the original arm's GIM variation, where the sweep starts, and its points.
+/// Serialized as `{original_variation, points}`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Pareto {
+    /// The original arm's GIM variation over the targeted elements (relative, from its exact
+    /// coefficients).
+    pub original_variation: f64,
+    /// The points, loosest tolerance first, exact constancy last.
+    pub points: Vec<ParetoPoint>,
+}
+
 /// The original arm's GIM variation over the targeted elements (relative, from its exact
 /// coefficients), the start of the sweep.
-///
-/// # Errors
-/// As [`simplify`] for the request's partial target.
-pub fn original_variation(robot: &Robot, request: &SimplifyRequest) -> Result<f64> {
+fn original_variation(robot: &Robot, request: &SimplifyRequest) -> Result<f64> {
     let work = match &request.lump {
         Some(l) => robot.lumped(l.keep, &l.at)?,
         None => robot.clone(),
@@ -60,13 +68,15 @@ pub fn original_variation(robot: &Robot, request: &SimplifyRequest) -> Result<f6
 /// use denoc::design::{SimplifyRequest, SimplifyTarget};
 /// let robot = denoc::model::bundled("saha2006-fig3").unwrap();
 /// let curve = pareto(&robot, &SimplifyRequest::new(SimplifyTarget::CONSTANT)).unwrap();
+/// assert!(curve.original_variation > 0.9); // i11 of Fig. 3 swings by most of its mean
+/// let curve = curve.points;
 /// assert_eq!(curve.len(), 8);
 /// assert!(curve.last().unwrap().tolerance.is_none()); // exact constancy
 /// let mass: Vec<f64> = curve.iter().map(|p| p.added_mass.unwrap()).collect();
 /// assert!(mass.windows(2).all(|w| w[0] <= w[1])); // tighter never costs less
 /// assert!(mass[0] < 0.5 * mass[7]); // half the original's variation for less than half the mass
 /// ```
-pub fn pareto(robot: &Robot, request: &SimplifyRequest) -> Result<Vec<ParetoPoint>> {
+pub fn pareto(robot: &Robot, request: &SimplifyRequest) -> Result<Pareto> {
     if request.target.gim != super::GimTarget::Constant {
         return Err(Error::Conflict {
             what: "pareto".into(),
@@ -116,5 +126,5 @@ pub fn pareto(robot: &Robot, request: &SimplifyRequest) -> Result<Vec<ParetoPoin
             points[i] = ParetoPoint { tolerance: points[i].tolerance, ..tighter };
         }
     }
-    Ok(points)
+    Ok(Pareto { original_variation: v0, points })
 }

@@ -55,7 +55,7 @@ fn original_variation(robot: &Robot, request: &SimplifyRequest) -> Result<f64> {
 }
 
 /// The least-cost design (least added mass) for each tolerance `v₀ · f`, f in
-/// [`PARETO_FRACTIONS`] (v₀ = [`original_variation`]), then for exact constancy: 8 points,
+/// [`PARETO_FRACTIONS`] (v₀ = [`Pareto::original_variation`]), then for exact constancy: 8 points,
 /// loosest first. A design meeting a tolerance meets every looser one, so each point's cost
 /// is the least over the designs found for it and every tighter tolerance: the curve is
 /// monotone (a tighter tolerance never costs less).

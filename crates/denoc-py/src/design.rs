@@ -209,6 +209,9 @@ fn request_kwargs<'py>(py: Python<'py>, r: &AlternativeRequest) -> PyResult<Boun
         d.set_item("lump", (l.keep + 1, l.keep + l.at.len()))?;
         d.set_item("lump_at", l.at.clone())?;
     }
+    if let Some(x) = r.tolerance {
+        d.set_item("tolerance", x)?;
+    }
     if r.allow_free {
         d.set_item("free", true)?;
     }

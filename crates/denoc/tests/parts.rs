@@ -236,18 +236,39 @@ fn fig3_near_constant_costs_less_than_constant_and_the_curve_is_monotone() {
 }
 
 #[test]
-fn a_near_constant_target_too_large_for_the_solver_is_refused_up_front() {
-    // the iiwa's whole GIM has 20 510 non-constant Fourier coefficients: refused, naming the
-    // size and the limit, before any solve
-    let robot = model::bundled("iiwa").unwrap();
-    let request = SimplifyRequest { tolerance: Some(0.1), ..SimplifyRequest::new(SimplifyTarget::CONSTANT) };
-    match simplify(&robot, &request) {
-        Err(denoc::Error::TooLarge { size, limit, unit, .. }) => {
-            assert_eq!(
-                (size, limit, unit),
-                (20_510, denoc::design::simplify::MAX_NEAR_CONSTANT_COEFFICIENTS as u64, "coefficients")
-            );
-        }
-        other => panic!("{:?}", other.map(|r| r.is_feasible())),
-    }
+fn a_whole_seven_joint_arm_takes_a_near_constant_target() {
+    // the Panda's whole GIM has 20 807 non-constant Fourier coefficients; as cutting planes
+    // (one row per sign pattern) the solver takes them all
+    let robot = model::bundled("panda").unwrap();
+    let request = SimplifyRequest { tolerance: Some(0.5), ..SimplifyRequest::new(SimplifyTarget::CONSTANT) };
+    let d = design(&robot, &request);
+    assert!(d.verification.passed && d.verification.exact_variation <= 0.5, "{:?}", d.verification);
+    // the original varies by more than four times its largest mean entry
+    let original = denoc::analysis::exact_bounds(&robot).unwrap();
+    let scale = original.gim_mean.amax();
+    assert!(original.gim_variation.max() > 4.0 * scale);
+    assert_parts_inside_and_exact(&robot, &d);
+}
+
+#[test]
+fn fig3_in_tight_capsules_offers_the_tightest_near_constant_design_they_hold() {
+    let robot = model::bundled("saha2006-fig3").unwrap();
+    let tight = SimplifyRequest { envelope_radius: Some(0.1), ..SimplifyRequest::new(SimplifyTarget::CONSTANT) };
+    let report = simplify(&robot, &tight).unwrap();
+    assert!(!report.is_feasible());
+    let (tolerance, request) = report
+        .alternatives()
+        .iter()
+        .find_map(|a| match a {
+            denoc::design::Alternative::NearConstant { tolerance, request, .. } => Some((*tolerance, request.clone())),
+            _ => None,
+        })
+        .expect("a near-constant alternative");
+    // the original varies by 0.93 of its largest mean entry: the alternative keeps less
+    assert!(tolerance > 0.0 && tolerance < 0.9, "{tolerance}");
+    assert_eq!(request.tolerance, Some(tolerance));
+    // asking for it gives a design inside the same capsules, within the tolerance
+    let d = design(&robot, &SimplifyRequest { tolerance: Some(tolerance), ..tight });
+    assert!(d.verification.exact_variation <= tolerance);
+    assert_parts_inside_and_exact(&robot, &d);
 }

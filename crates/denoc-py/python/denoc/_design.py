@@ -28,8 +28,8 @@ class Reason:
 class Alternative:
     """What can be had instead of an infeasible target.
 
-    ``kind``: ``"free_mode"``, ``"coordinate_change"``, ``"no_constant_gim"``, ``"lumped"`` or
-    ``"nearest"``; ``text``: its summary; ``options``: the ``denoc simplify`` flags that ask
+    ``kind``: ``"free_mode"``, ``"coordinate_change"``, ``"no_constant_gim"``, ``"lumped"``,
+    ``"near_constant"`` or ``"nearest"``; ``text``: its summary; ``options``: the ``denoc simplify`` flags that ask
     for it (``None`` when it is no other request); ``kwargs``: the same as keyword arguments
     of :func:`denoc.simplify` (``denoc.simplify(arm, **alt.kwargs)`` builds that design), or
     ``None``; ``data``: its entry of ``Design.to_dict()["alternatives"]``. ``robot`` is

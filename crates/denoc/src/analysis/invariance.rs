@@ -218,6 +218,28 @@ pub fn invariance_system_with(robot: &Robot, target: &Target, options: &AnalyzeO
     Ok(regressor.system(target))
 }
 
+/// The Fourier coefficients of the GIM elements `elements` (0-based `(row, column)`, either
+/// order) as linear forms in π: per element, its constant coefficient (the mean over the joint
+/// space) and its other coefficients as rows, the rows [`invariance_system`] has for it.
+pub(crate) fn element_coefficients(
+    robot: &Robot,
+    elements: &[(usize, usize)],
+) -> Result<Vec<(DVector<f64>, DMatrix<f64>)>> {
+    let regressor = Regressor::new(robot, &AnalyzeOptions::default())?;
+    Ok(elements
+        .iter()
+        .map(|&(i, j)| {
+            let (r, c) = (i.max(j), i.min(j));
+            let (mean, _) =
+                regressor.matrix(|(rr, cc, index, _)| (*rr, *cc) == (r, c) && index.iter().all(|&h| h == 0));
+            let (varying, _) =
+                regressor.matrix(|(rr, cc, index, _)| (*rr, *cc) == (r, c) && index.iter().any(|&h| h != 0));
+            let mean = if mean.nrows() == 0 { DVector::zeros(mean.ncols()) } else { mean.row(0).transpose() };
+            (mean, varying)
+        })
+        .collect())
+}
+
 /// Row key: (row r, column c, index, wave), 0-based.
 pub(crate) type RowKey = (usize, usize, Vec<i32>, Wave);
 

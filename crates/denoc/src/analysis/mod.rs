@@ -78,6 +78,7 @@ pub use summary::{Analysis, Coupling, ElementAnalysis, ElementClass, FunctionAna
 pub use symbolic::{analyze_symbolic, SymbolicAnalysis, SymbolicElement, SymbolicOptions};
 
 pub(crate) use columns::{check_grid_size, gim_columns, rest_positions};
+pub(crate) use invariance::element_coefficients;
 
 use crate::spatial::JointKind;
 use crate::{Error, Result, Robot};

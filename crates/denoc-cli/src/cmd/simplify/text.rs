@@ -170,7 +170,10 @@ fn alternative_text(robot: &Robot, model: &str, r: &SimplifyReport, a: &Alternat
             num(x)
         );
     }
+    // the nearest and the near-constant designs state their variation in their summary
+    let stated = matches!(a.kind(), "nearest" | "near_constant");
     s += &match (a.max_variation(), a.verified()) {
+        _ if stated => String::new(),
         (Some(x), true) => format!(
             "  verified: GIM variation {} (relative, over random configurations; a constant GIM has at most {})\n",
             num(x),

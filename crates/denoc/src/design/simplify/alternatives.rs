@@ -76,6 +76,21 @@ pub enum Alternative {
         /// The request that asks for it.
         request: AlternativeRequest,
     },
+    /// A constant GIM is out of reach inside the envelopes; the tightest near-constant target
+    /// of a sweep (fractions of the original's variation, loosest first) that is met with
+    /// counter-masses inside them.
+    NearConstant {
+        /// The GIM variation accepted (relative).
+        tolerance: f64,
+        /// The variation the design achieves, bounded from its exact coefficients (relative).
+        variation: f64,
+        /// Material added (kg).
+        added_mass: f64,
+        /// Parts that build it.
+        parts: usize,
+        /// The request that asks for it (the same, with that tolerance).
+        request: AlternativeRequest,
+    },
     /// The nearest physically realizable design of the last solver run (targets not met).
     Nearest {
         /// Random configurations of its measured variation.
@@ -124,7 +139,9 @@ impl Alternative {
     /// ```
     pub fn request(&self) -> Option<&AlternativeRequest> {
         match self {
-            Alternative::FreeMode { request, .. } | Alternative::Lumped { request, .. } => Some(request),
+            Alternative::FreeMode { request, .. }
+            | Alternative::Lumped { request, .. }
+            | Alternative::NearConstant { request, .. } => Some(request),
             Alternative::CoordinateChange { request, .. } => request.as_ref(),
             Alternative::NoConstantGim | Alternative::Nearest { .. } => None,
         }
@@ -213,6 +230,7 @@ impl Alternative {
             }
             Alternative::Lumped { result: LumpedResult::Feasible { max_variation, .. }, .. } => Some(*max_variation),
             Alternative::Nearest { variation_after, .. } => Some(*variation_after),
+            Alternative::NearConstant { variation, .. } => Some(*variation),
             _ => None,
         }
     }
@@ -242,12 +260,12 @@ impl Alternative {
         match self {
             Alternative::FreeMode { verified, .. } | Alternative::CoordinateChange { verified, .. } => *verified,
             Alternative::Lumped { result, .. } => matches!(result, LumpedResult::Feasible { .. }),
-            Alternative::Nearest { .. } => true,
+            Alternative::Nearest { .. } | Alternative::NearConstant { .. } => true,
             Alternative::NoConstantGim => false,
         }
     }
     /// The kind, as serialized: `free_mode`, `coordinate_change`, `no_constant_gim`,
-    /// `lumped`, `nearest`.
+    /// `lumped`, `near_constant`, `nearest`.
     /// ```
     /// # use denoc::design::{simplify, SimplifyRequest as Q, SimplifyTarget as T}; let robot = denoc::model::bundled("planar-2r").unwrap();
     /// // planar 2R, decoupled: the coordinate change of its constant design
@@ -261,6 +279,7 @@ impl Alternative {
             Alternative::CoordinateChange { .. } => "coordinate_change",
             Alternative::NoConstantGim => "no_constant_gim",
             Alternative::Lumped { .. } => "lumped",
+            Alternative::NearConstant { .. } => "near_constant",
             Alternative::Nearest { .. } => "nearest",
         }
     }
@@ -304,6 +323,12 @@ impl fmt::Display for Alternative {
                     }
                 }
             }
+            Alternative::NearConstant { tolerance, variation, added_mass, parts, .. } => write!(
+                f,
+                "a GIM that varies by at most {tolerance:.3e} (relative) is met with counter-masses inside the \
+                 envelopes: {added_mass:.4} kg in {parts} part(s), variation {variation:.3e} from the exact \
+                 coefficients, verified"
+            ),
             Alternative::Nearest { samples, variation_before, variation_after, off_diagonal, varying_elements } => {
                 write!(
                     f,

@@ -151,6 +151,7 @@ pub fn simplify(robot: &Robot, request: &SimplifyRequest) -> Result<SimplifyRepo
         joints: scope.joints.clone(),
         elements: if scope.elements { scope.lower() } else { vec![] },
         lump: request.lump.clone(),
+        tolerance: request.tolerance,
         parallel_axes,
         solver_log: search.log,
         outcome,
@@ -209,7 +210,7 @@ fn search(work: &Robot, request: &SimplifyRequest, scope: &Scope, original: &ana
         DVector::from_iterator(a.nrows(), std::iter::repeat_n(0.0, target_rows.nrows()).chain(rule_b.iter().copied()));
     let base = DesignProblem::new(a, b, pi0.clone())?;
     let mut near = match request.tolerance {
-        Some(x) => Some(near::NearConstant::new(work, request, scope, x, &original.gim_mean)?),
+        Some(x) => Some(near::NearConstant::new(work, scope, x, &original.gim_mean, &pi0)?),
         None => None,
     };
     let capped;
@@ -227,36 +228,28 @@ fn search(work: &Robot, request: &SimplifyRequest, scope: &Scope, original: &ana
     let mut log = Vec::new();
     let mut evidence = Evidence::default();
     for mode in [DesignMode::GainOnly, DesignMode::Free] {
-        // the budget first shared as the original arm's variation is
-        let mut weights = near.as_ref().map(|nc| nc.reweighted(&pi0));
+        if mode == DesignMode::Free && near.is_some() && !request.allow_free {
+            // a near-constant target's free-mode design would only be an alternative, at
+            // the cost of another round of cut solves: the alternatives of a near-constant
+            // target are looser tolerances inside the envelopes (near::near_alternative)
+            break;
+        }
         let mut best: Option<Design> = None;
+        // the parts' needs (spread floors, shrunk envelopes) found in one round hold for the next
+        let mut room = Room { envelopes: &envelopes, tuning: build::Tuning::new(work.dof()) };
         for round in 0..near.as_ref().map_or(1, |_| near::ROUNDS) {
             let mut problem = base.clone();
-            if let (Some(nc), Some(w)) = (&near, &weights) {
-                problem.inequalities = nc.inequalities(w);
+            if let Some(nc) = &near {
+                problem.inequalities = nc.inequalities();
             }
-            let solved = solve_mode(work, request, &problem, mode, &envelopes, &mut log, &mut evidence)?;
+            let solved = solve_mode(work, request, &problem, mode, &mut room, &mut log, &mut evidence)?;
             let Some((parts, pi)) = solved else {
-                if let (Some(nc), Some(nearest)) = (&mut near, &evidence.nearest) {
-                    if round == 0 && best.is_none() {
-                        // share the budget as the nearest realizable point varies, at its scale,
-                        // and try again
-                        weights = Some(nc.reweighted(nearest));
-                        if let Ok(r) = robot_with_parameters(work, nearest) {
-                            nc.at_scale(scope.scale(&analysis::exact_bounds(&r)?.gim_mean));
-                        }
-                        continue;
-                    }
-                }
                 if round == 0 && mode == DesignMode::GainOnly && held_by_envelopes(&evidence) {
                     evidence.held_problem = Some(problem.clone());
                 }
                 break;
             };
-            if let Some(nc) = &near {
-                weights = Some(nc.reweighted(&pi));
-            }
-            let label = if round == 0 { mode.to_string() } else { format!("{mode}, allocation {}", round + 1) };
+            let label = if round == 0 { mode.to_string() } else { format!("{mode}, cuts {}", round + 1) };
             let Ok(new_work) = robot_with_parameters(work, &pi) else {
                 log.push(format!("{label}: the design does not compile as a model"));
                 break;
@@ -264,17 +257,13 @@ fn search(work: &Robot, request: &SimplifyRequest, scope: &Scope, original: &ana
             let exact = analysis::exact_bounds(&new_work)?;
             let (samples, seed, tolerance) = (request.samples, request.seed, request.tolerance);
             let verification = verify::verify_with(&new_work, &exact, request.target, scope, samples, seed, tolerance)?;
-            if let Some(nc) = &mut near {
-                nc.rescale(verification.exact_variation);
-            }
-            let near_miss =
-                near.is_some() && verification.problems.is_empty() && verification.max_gravity <= MAX_GRAVITY;
+            let cut = near.as_mut().is_some_and(|nc| nc.refine(&pi, verification.exact_variation));
             if verification.passed {
                 let lighter = best.as_ref().is_none_or(|b| new_work.total_mass() < b.robot.total_mass());
                 if lighter {
                     best = Some(Design { robot: new_work, exact, verification, pi, parts });
                 }
-                continue;
+                break;
             }
             let v = &verification;
             log.push(format!(
@@ -287,8 +276,9 @@ fn search(work: &Robot, request: &SimplifyRequest, scope: &Scope, original: &ana
                 v.max_gravity,
                 v.problems.len()
             ));
+            let near_miss = cut && verification.problems.is_empty() && verification.max_gravity <= MAX_GRAVITY;
             if !near_miss {
-                break; // a near-constant design over its tolerance is solved again with a smaller budget
+                break; // a near-constant design over its tolerance is solved again with its cuts
             }
         }
         if let Some(design) = best {
@@ -302,6 +292,13 @@ fn search(work: &Robot, request: &SimplifyRequest, scope: &Scope, original: &ana
     Ok(Search { found: None, evidence, log })
 }
 
+/// Where the parts may go: every link's envelope, and what the rounds that build parts have
+/// learned about each link (spread floors, shrunk envelopes), which holds for later solves.
+struct Room<'a> {
+    envelopes: &'a [Envelope],
+    tuning: build::Tuning,
+}
+
 /// The solver runs of one mode: the parameters found and, in the gain-only mode, the parts
 /// that build them (rounds: when some link's parts cannot be built, solve again with that
 /// link's added body spread out or its envelope shrunk), or `None`.
@@ -310,18 +307,24 @@ fn solve_mode(
     request: &SimplifyRequest,
     base: &DesignProblem,
     mode: DesignMode,
-    envelopes: &[Envelope],
+    room: &mut Room<'_>,
     log: &mut Vec<String>,
     evidence: &mut Evidence,
 ) -> Result<Option<build::Built>> {
     let pi0 = &base.pi0;
-    let mut tuning = build::Tuning::new(work.dof());
+    let (envelopes, tuning) = (room.envelopes, &mut room.tuning);
     let rounds = if mode == DesignMode::GainOnly { PART_ROUNDS } else { 1 };
     for round in 0..rounds {
-        let problem = design_problem(work, request, base.clone(), mode, envelopes, &tuning);
+        let problem = design_problem(work, request, base.clone(), mode, envelopes, tuning);
         let sol = solve(&problem, &request.solver)?;
         let label = if round == 0 { mode.to_string() } else { format!("{mode}, round {}", round + 1) };
         log.push(format!("{label}: {}", sol.explain()));
+        // a near-constant target's gain-only design is checked in full afterwards (parts
+        // inside their envelopes, the tolerance from the exact coefficients): an unfinished
+        // run's realizable point may pass too
+        let lenient = mode == DesignMode::GainOnly
+            && !problem.inequalities.is_empty()
+            && sol.status != crate::design::solver::Status::InconsistentConstraints;
         let usable = sol.usable();
         if !usable || request.allow_free || mode == DesignMode::GainOnly {
             // the diagnostics of the runs that count for the target
@@ -331,9 +334,11 @@ fn solve_mode(
         }
         if !usable {
             evidence.nearest = Some(sol.pi_realizable.clone());
-            return Ok(None);
+            if !lenient {
+                return Ok(None);
+            }
         }
-        let pi = restore_fixed(&problem, &sol.pi, pi0);
+        let pi = restore_fixed(&problem, if usable { &sol.pi } else { &sol.pi_realizable }, pi0);
         if mode != DesignMode::GainOnly {
             return Ok(Some((vec![Vec::new(); work.dof()], pi)));
         }
@@ -378,7 +383,8 @@ fn envelope_growth(
     let fits = |g: f64| -> Result<bool> {
         let grown: Vec<Envelope> = envelopes.iter().map(|e| e.grown(g)).collect();
         let (mut log, mut evidence) = (Vec::new(), Evidence::default());
-        Ok(solve_mode(work, request, problem, DesignMode::GainOnly, &grown, &mut log, &mut evidence)?.is_some())
+        let mut room = Room { envelopes: &grown, tuning: build::Tuning::new(work.dof()) };
+        Ok(solve_mode(work, request, problem, DesignMode::GainOnly, &mut room, &mut log, &mut evidence)?.is_some())
     };
     let (mut lo, mut hi) = (1.0, 2.0);
     while !fits(hi)? {
@@ -533,6 +539,7 @@ fn infeasible(
     };
     let mut reasons = reasons::reasons(work, request, parallel_axes, &blocked, &unbalanceable);
     let mut alternatives = Vec::new();
+    let held = held_by_envelopes(&evidence);
     if let Some(design) = evidence.free_alternative {
         alternatives.push(alternatives::free_mode_alternative(work, design, &robot_parameters(work), request));
     }
@@ -544,6 +551,9 @@ fn infeasible(
     let hopeless = request.target.gim == GimTarget::Decoupled && !parallel_axes.is_empty();
     if !hopeless {
         alternatives.extend(alternatives::lumped_alternative(robot, request, &evidence.forced_degenerate)?);
+    }
+    if request.target.gim == GimTarget::Constant && held {
+        alternatives.extend(near::near_alternative(work, request, scope, original)?);
     }
     if let Some(pi) = evidence.nearest.filter(|_| !hopeless) {
         alternatives.extend(alternatives::nearest_alternative(work, original, request, scope, &pi)?);

@@ -1,61 +1,79 @@
 //! A near-constant target (`tolerance`): each targeted GIM element may vary by at most
 //! `X · max|M̄|` over the joint space instead of not at all.
 //!
+//! # The constraint
+//!
 //! An element's variation is bounded by the sum of the magnitudes of its non-constant Fourier
-//! coefficients, `|M_ij(q) − M̄_ij| ≤ Σₖ |c_k|`, each `c_k = a_kᵀ π` linear in the parameters
-//! (the rows of [`crate::analysis::invariance_system`]). The budget `X · max|M̄|` (of the
-//! original arm: the redesign's own mean is larger, so this is conservative) is split among an
-//! element's coefficients, `|c_k| ≤ t_k` with `Σₖ t_k = X · max|M̄|` — two half-spaces per
-//! coefficient, which the design solver takes as inequalities across links
-//! ([`crate::design::DesignProblem::inequalities`]). A fixed split is a sufficient condition
-//! (a convex inner approximation of the L1 ball). The first split follows the original arm's
-//! coefficients; it is improved over [`ROUNDS`] solves, each giving every coefficient a share
-//! in proportion to its size in the previous design (or, when the first solve finds none,
-//! once at its nearest realizable point; plus a floor) and scaling the budget by the ratio of the tolerance to the
-//! variation the previous design achieved; the lightest verified design is kept. The verification bounds
-//! the variation from the design's own exact coefficients against X.
+//! coefficients, `|M_ij(q) − M̄_ij| ≤ V_ij(π) = Σₖ |c_k|`, each `c_k = a_kᵀ π` linear in the
+//! parameters (the rows of [`crate::analysis::invariance_system`]). `V_ij` is the bound the
+//! verification applies ([`crate::analysis::ExactBounds::gim_variation`]), and it is convex:
+//! `V_ij(π) ≤ B` is the intersection of the half-spaces `Σₖ s_k a_kᵀ π ≤ B` over every sign
+//! pattern s ∈ {±1}ᴷ — too many to list (2ᴷ), but only those near the answer matter.
+//!
+//! The tolerance is relative to the design's own `max|M̄|`, which added material changes. One
+//! targeted element's mean is linear in π too, `M̄_ref = m_refᵀ π` (ref: the entry
+//! [`Scope::scale`] takes at the original arm, signed to be positive there), and
+//! `max|M̄| ≥ m_refᵀ π`, so `V_ij(π) ≤ X · m_refᵀ π` is sufficient — and still convex: the
+//! half-spaces `(Σₖ s_k a_k − X m_ref)ᵀ π ≤ 0`.
+//!
+//! # Cutting planes
+//!
+//! The solver ([`crate::design::DesignProblem::inequalities`]) gets a few of those
+//! half-spaces, *cuts*: first the sign pattern of the original arm's coefficients for every
+//! element. Each solve gives a design π; an element with `V_ij(π) > X · m_refᵀ π` gets the
+//! cut of its signs at π, which π violates (the cut is exact there), and the problem is
+//! solved again (Kelley's method). The cuts hold every design that meets the sufficient
+//! condition, so the cut problem is a relaxation of it: each round cuts off the last answer,
+//! and the first answer that meets it is the nearest design that does (to the solver's
+//! tolerance).
+//!
+//! Cost: the cuts are one dense row each (10 columns per link), a handful per element, so a
+//! solver cycle costs about as much as without them; the coefficient rows themselves are only
+//! multiplied once per round.
 
 use super::request::Scope;
-use super::{rows, SimplifyRequest};
+use super::rows;
 use crate::{Result, Robot};
 use nalgebra::{DMatrix, DVector};
 
-/// Solves of a near-constant target, each with the budget split and scaled anew.
-pub(super) const ROUNDS: usize = 6;
+/// Solves of a near-constant target: each round adds the cuts its answer violates.
+pub(super) const ROUNDS: usize = 24;
 
-/// The most Fourier coefficients a near-constant target may bound: each is two inequalities
-/// the solver projects onto in every cycle (cost ∝ coefficients × parameters × cycles), so
-/// the PUMA 560 (1820) and the UR5 (765) run in seconds, while a whole 7-joint arm (the
-/// Panda: 20 807) would take minutes and is refused up front.
-pub const MAX_NEAR_CONSTANT_COEFFICIENTS: usize = 4000;
+/// The most Fourier coefficients a near-constant target may bound: the rows are built once
+/// (8 bytes × 10 per link each) and multiplied once per round; the whole Panda has 20 807.
+pub const MAX_NEAR_CONSTANT_COEFFICIENTS: usize = 200_000;
 
-/// The solver's cycle cap for a near-constant target (each cycle also projects onto every
-/// coefficient bound).
+/// The solver's cycle cap for a near-constant target (a cut problem is solved many times).
 pub(super) const NEAR_MAX_CYCLES: usize = 20_000;
 
-/// The coefficient rows of the targeted elements and the variation budget.
+/// The margin under the tolerance of the cuts: a design that meets them passes the
+/// verification (`≤ X`) despite the solver's rounding.
+const CUT_MARGIN: f64 = 0.995;
+
+/// The coefficient rows of the targeted elements and the cuts so far.
 pub(super) struct NearConstant {
     /// One matrix per element: its non-constant coefficients as rows (10 columns per link).
     groups: Vec<DMatrix<f64>>,
-    /// The factor on the budget: the split is conservative and the redesign's own `max|M̄|`
-    /// differs from the original's, so after each verified design the budget is scaled by
-    /// the ratio of the tolerance to the variation achieved (a little less).
-    inflation: f64,
+    /// Per element, the sign patterns cut so far (±1 per coefficient).
+    patterns: Vec<Vec<Vec<i8>>>,
+    /// `X · CUT_MARGIN · m_ref`: the budget as a linear form in π.
+    budget: DVector<f64>,
+    /// The factor on the budget (1 until a design misses the tolerance without any cut).
+    factor: f64,
     tolerance: f64,
-    /// `max|M̄|` of the original arm.
-    scale: f64,
 }
 
 impl NearConstant {
-    /// `mean`: the original arm's mean GIM (its exact constant coefficients).
+    /// `mean`: the original arm's mean GIM (its exact constant coefficients); `pi0` its
+    /// parameters, whose sign patterns are the first cuts.
     pub(super) fn new(
         work: &Robot,
-        request: &SimplifyRequest,
         scope: &Scope,
         tolerance: f64,
         mean: &DMatrix<f64>,
+        pi0: &DVector<f64>,
     ) -> Result<Self> {
-        let groups = rows::coefficient_rows(work, request.target, scope)?;
+        let (groups, reference) = rows::coefficient_rows(work, scope, mean)?;
         let count: usize = groups.iter().map(|g| g.nrows()).sum();
         if count > MAX_NEAR_CONSTANT_COEFFICIENTS {
             return Err(crate::Error::TooLarge {
@@ -66,56 +84,113 @@ impl NearConstant {
                 hint: Some("target fewer elements: --joints, --elements or --lump".into()),
             });
         }
-        Ok(NearConstant { groups, inflation: 1.0, tolerance, scale: scope.scale(mean) })
-    }
-
-    /// After a design whose exact variation is `achieved`: scale the budget towards the
-    /// tolerance (by `0.97 · X / achieved`, within [1/20, 20] in all).
-    pub(super) fn rescale(&mut self, achieved: f64) {
-        if achieved > 0.0 && achieved.is_finite() {
-            self.inflation = (self.inflation * 0.97 * self.tolerance / achieved).clamp(0.05, 20.0);
+        let patterns = vec![Vec::new(); groups.len()];
+        let mut near =
+            NearConstant { groups, patterns, budget: reference * (tolerance * CUT_MARGIN), factor: 1.0, tolerance };
+        for e in 0..near.groups.len() {
+            near.add_cut(e, pi0);
         }
+        Ok(near)
     }
 
-    /// The variation budget `X · max|M̄|` of the original arm, scaled (kg·m²).
-    fn budget(&self) -> f64 {
-        self.tolerance * self.scale * self.inflation
-    }
-
-    /// After a solve that found nothing: the tolerance is relative to the design's own
-    /// `max|M̄|`, which the added material raises; take the budget at the scale `scale` of the
-    /// nearest realizable point (when larger).
-    pub(super) fn at_scale(&mut self, scale: f64) {
-        if scale.is_finite() && scale > 0.0 {
-            self.inflation = self.inflation.max(0.97 * scale / self.scale).min(20.0);
+    /// Element `e`'s cut at `pi` (the signs of its coefficients there), unless already cut;
+    /// returns whether it is new.
+    fn add_cut(&mut self, e: usize, pi: &DVector<f64>) -> bool {
+        let c = &self.groups[e] * pi;
+        let signs: Vec<i8> = c.iter().map(|x| if *x < 0.0 { -1 } else { 1 }).collect();
+        if c.iter().all(|x| *x == 0.0) || self.patterns[e].contains(&signs) {
+            return false;
         }
+        self.patterns[e].push(signs);
+        true
     }
 
-    /// `±a_kᵀπ ≤ w_k · budget` for every coefficient.
-    pub(super) fn inequalities(&self, weights: &[Vec<f64>]) -> Vec<(DVector<f64>, f64)> {
+    /// After a design `pi` whose exact variation is `achieved` (relative, as verified): every
+    /// element over the budget there gets its cut; when none is over it but the design still
+    /// misses the tolerance (the verification's bound is taken in the multiple-angle form,
+    /// which can exceed the sum over these coefficients), the budget shrinks by
+    /// `0.99 · X / achieved`. Returns whether anything changed (nothing: the answer stands).
+    pub(super) fn refine(&mut self, pi: &DVector<f64>, achieved: f64) -> bool {
+        let limit = self.factor * self.budget.dot(pi);
+        let mut cut = false;
+        for e in 0..self.groups.len() {
+            let v: f64 = (&self.groups[e] * pi).iter().map(|x| x.abs()).sum();
+            if v > limit {
+                cut |= self.add_cut(e, pi);
+            }
+        }
+        if !cut && achieved > self.tolerance && achieved.is_finite() {
+            self.factor *= (0.99 * self.tolerance / achieved).max(0.05);
+            return true;
+        }
+        cut
+    }
+
+    /// The cuts `(Σₖ s_k a_k − X m_ref)ᵀ π ≤ 0`, one per pattern.
+    pub(super) fn inequalities(&self) -> Vec<(DVector<f64>, f64)> {
         let mut out = Vec::new();
-        for (g, w) in self.groups.iter().zip(weights) {
-            for (k, wk) in w.iter().enumerate() {
-                let row: DVector<f64> = g.row(k).transpose();
-                let t = wk * self.budget();
-                out.push((row.clone(), t));
-                out.push((-row, t));
+        for (g, patterns) in self.groups.iter().zip(&self.patterns) {
+            for s in patterns {
+                let s = DVector::from_iterator(s.len(), s.iter().map(|&x| f64::from(x)));
+                out.push((g.transpose() * s - &self.budget * self.factor, 0.0));
             }
         }
         out
     }
+}
 
-    /// Shares in proportion to each coefficient's magnitude at `pi`, with a floor of a tenth
-    /// of the equal share (so that a coefficient that vanished may still move).
-    pub(super) fn reweighted(&self, pi: &DVector<f64>) -> Vec<Vec<f64>> {
-        self.groups
-            .iter()
-            .map(|g| {
-                let n = g.nrows().max(1) as f64;
-                let c: Vec<f64> = (g * pi).iter().map(|x| x.abs() / self.budget() + 0.1 / n).collect();
-                let total: f64 = c.iter().sum();
-                c.iter().map(|x| x / total).collect()
-            })
-            .collect()
+/// The most Fourier coefficients for which an infeasible constant target searches a
+/// near-constant alternative (up to a dozen near-constant solves).
+const ALTERNATIVE_MAX_COEFFICIENTS: usize = 4000;
+
+/// The tolerances tried for the alternative, as fractions of the original's variation,
+/// loosest first (finer than the trade-off curve's near the original, where tight envelopes
+/// leave the only designs).
+const ALTERNATIVE_FRACTIONS: [f64; 12] = [0.9, 0.8, 0.7, 0.6, 0.5, 0.4, 0.3, 0.2, 0.1, 0.05, 0.02, 0.01];
+
+/// `x` rounded up to two significant digits (a tolerance people can type, never tighter).
+fn round_up(x: f64) -> f64 {
+    if !(x > 0.0 && x.is_finite()) {
+        return x;
     }
+    let unit = 10f64.powf(x.log10().floor() - 1.0);
+    let r = (x / unit).ceil() * unit;
+    // the decimal text of r, read back, so that the option printed asks for exactly r
+    format!("{r:.12}").parse().map_or(r, |v: f64| if v >= x { v } else { r })
+}
+
+/// When a constant GIM (or the tolerance asked) is out of reach inside the envelopes: the
+/// tightest tolerance of the sweep `v₀ · f` (f in [`ALTERNATIVE_FRACTIONS`], v₀ the
+/// original's variation, rounded up to two digits; looser than the one asked) that the
+/// counter-masses meet, tried loosest first until one fails.
+pub(super) fn near_alternative(
+    work: &Robot,
+    request: &super::SimplifyRequest,
+    scope: &Scope,
+    original: &crate::analysis::ExactBounds,
+) -> Result<Option<super::Alternative>> {
+    let (groups, _) = rows::coefficient_rows(work, scope, &original.gim_mean)?;
+    if groups.iter().map(|g| g.nrows()).sum::<usize>() > ALTERNATIVE_MAX_COEFFICIENTS {
+        return Ok(None);
+    }
+    let v0 = super::verify::verify_with(work, original, request.target, scope, 1, request.seed, None)?.exact_variation;
+    let mut found = None;
+    for f in ALTERNATIVE_FRACTIONS {
+        let x = round_up(v0 * f);
+        if request.tolerance.is_some_and(|t| x <= t) || x >= v0 {
+            continue;
+        }
+        let sub = super::SimplifyRequest { tolerance: Some(x), allow_free: false, ..request.clone() };
+        match super::search(work, &sub, scope, original)?.found {
+            Some((super::DesignMode::GainOnly, design)) => found = Some((sub, design)),
+            _ => break,
+        }
+    }
+    Ok(found.map(|(sub, d)| super::Alternative::NearConstant {
+        tolerance: sub.tolerance.unwrap_or_default(),
+        variation: d.verification.exact_variation,
+        added_mass: d.robot.total_mass() - work.total_mass(),
+        parts: d.parts.iter().map(Vec::len).sum(),
+        request: sub.asking(),
+    }))
 }

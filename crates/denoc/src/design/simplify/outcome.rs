@@ -212,6 +212,8 @@ pub struct SimplifyReport {
     pub elements: Vec<(usize, usize)>,
     /// The lump asked, if any.
     pub lump: Option<Lump>,
+    /// The GIM variation accepted (relative), `None` for an exactly constant target.
+    pub tolerance: Option<f64>,
     /// Pairs (i, j), i < j, 0-based, of targeted revolute joints with parallel axes at every
     /// configuration.
     pub parallel_axes: Vec<(usize, usize)>,
@@ -328,6 +330,7 @@ impl SimplifyReport {
     /// assert_eq!(j["feasible"], false);
     /// assert_eq!(j["parallel_axes"], serde_json::json!([[1, 2]]));
     /// assert_eq!(j["alternatives"][0]["coordinates"][0], "φ2 = θ1 + θ2");
+    /// assert!(j["tolerance"].is_null()); // exactly constant asked
     /// ```
     pub fn to_json(&self) -> Result<serde_json::Value> {
         serde_json::to_value(self)
@@ -371,6 +374,7 @@ impl Serialize for SimplifyReport {
             #[serde(serialize_with = "one_based")]
             elements: Vec<(usize, usize)>,
             lump: Option<&'a Lump>,
+            tolerance: Option<f64>,
             mode: Option<DesignMode>,
             factors: Option<&'a Udu>,
             added_mass: Option<f64>,
@@ -402,6 +406,7 @@ impl Serialize for SimplifyReport {
             joints: self.joints.clone(),
             elements: self.elements.clone(),
             lump: self.lump.as_ref(),
+            tolerance: self.tolerance,
             mode: d.map(|d| d.mode),
             factors: d.and_then(|d| d.factors.as_ref()),
             added_mass: d.map(|d| d.added_mass),

@@ -31,6 +31,19 @@ pub struct ParetoPoint {
     pub variation: Option<f64>,
 }
 
+impl ParetoPoint {
+    fn infeasible(tolerance: Option<f64>) -> Self {
+        ParetoPoint {
+            tolerance,
+            feasible: false,
+            added_mass: None,
+            reflected_inertia_increase: None,
+            parts: 0,
+            variation: None,
+        }
+    }
+}
+
 /// The curve: the original arm's GIM variation, where the sweep starts, and its points.
 /// Serialized as `{original_variation, points}`.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -58,7 +71,8 @@ fn original_variation(robot: &Robot, request: &SimplifyRequest) -> Result<f64> {
 /// [`PARETO_FRACTIONS`] (v₀ = [`Pareto::original_variation`]), then for exact constancy: 8 points,
 /// loosest first. A design meeting a tolerance meets every looser one, so each point's cost
 /// is the least over the designs found for it and every tighter tolerance: the curve is
-/// monotone (a tighter tolerance never costs less).
+/// monotone (a tighter tolerance never costs less); and once a tolerance has no design, no
+/// tighter one has (the sweep stops solving there and marks them infeasible).
 ///
 /// # Errors
 /// [`Error::Conflict`] for a target without a constant GIM part; as [`simplify`].
@@ -90,8 +104,15 @@ pub fn pareto(robot: &Robot, request: &SimplifyRequest) -> Result<Pareto> {
     let tolerances: Vec<Option<f64>> =
         PARETO_FRACTIONS.iter().map(|f| Some(f * v0)).chain(std::iter::once(None)).collect();
     let mut points = Vec::with_capacity(tolerances.len());
+    let mut reachable = true;
     for tolerance in tolerances {
+        if !reachable {
+            // a design meeting a tighter tolerance would meet the looser one that has none
+            points.push(ParetoPoint::infeasible(tolerance));
+            continue;
+        }
         let report = simplify(robot, &SimplifyRequest { tolerance, ..request.clone() })?;
+        reachable = report.design().is_some();
         points.push(match report.design() {
             Some(d) => {
                 let sum = |i: usize| d.motor_inertia.iter().map(|m| m[i]).sum::<f64>();
@@ -104,14 +125,7 @@ pub fn pareto(robot: &Robot, request: &SimplifyRequest) -> Result<Pareto> {
                     variation: Some(d.verification.exact_variation),
                 }
             }
-            None => ParetoPoint {
-                tolerance,
-                feasible: false,
-                added_mass: None,
-                reflected_inertia_increase: None,
-                parts: 0,
-                variation: None,
-            },
+            None => ParetoPoint::infeasible(tolerance),
         });
     }
     // a design for a tighter tolerance meets the looser ones: carry the cheapest outwards

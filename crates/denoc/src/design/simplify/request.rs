@@ -344,6 +344,7 @@ impl SimplifyRequest {
             elements: self.elements.clone(),
             lump: self.lump.clone(),
             allow_free: self.allow_free,
+            tolerance: self.tolerance,
         }
     }
 }
@@ -364,6 +365,8 @@ pub struct AlternativeRequest {
     pub lump: Option<Lump>,
     /// The free mode accepted.
     pub allow_free: bool,
+    /// The GIM variation accepted (relative; `None`: exactly constant).
+    pub tolerance: Option<f64>,
 }
 
 /// What the arm the target is posed on is called in messages.
@@ -479,16 +482,31 @@ impl Scope {
     /// targeted block, or over the whole GIM for an element target (whose elements may all be
     /// zero); 1 for a massless arm.
     pub(super) fn scale(&self, mean: &nalgebra::DMatrix<f64>) -> f64 {
-        let s = if self.elements {
-            mean.amax()
-        } else {
-            self.pairs.iter().map(|&(i, j)| mean[(i, j)].abs()).fold(0.0, f64::max)
-        };
+        let (i, j) = self.scale_element(mean);
+        let s = mean[(i, j)].abs();
         if s > 0.0 {
             s
         } else {
             1.0
         }
+    }
+
+    /// The entry of `mean` that [`Scope::scale`] takes (the first of the largest).
+    pub(super) fn scale_element(&self, mean: &nalgebra::DMatrix<f64>) -> (usize, usize) {
+        let all: Vec<(usize, usize)>;
+        let candidates = if self.elements {
+            all = (0..mean.nrows()).flat_map(|i| (0..mean.ncols()).map(move |j| (i, j))).collect();
+            &all
+        } else {
+            &self.pairs
+        };
+        let mut best = candidates.first().copied().unwrap_or((0, 0));
+        for &(i, j) in candidates {
+            if mean[(i, j)].abs() > mean[best].abs() {
+                best = (i, j);
+            }
+        }
+        best
     }
 }
 

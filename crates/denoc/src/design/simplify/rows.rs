@@ -113,25 +113,23 @@ fn gim_target(n: usize, target: SimplifyTarget, scope: &Scope) -> Option<Target>
     }
 }
 
-/// The non-constant Fourier coefficients of each targeted GIM element as rows `c = A π`,
-/// one matrix per element (its coefficients' rows), for a near-constant target.
-pub(super) fn coefficient_rows(work: &Robot, target: SimplifyTarget, scope: &Scope) -> Result<Vec<DMatrix<f64>>> {
-    let Some(t) = gim_target(work.dof(), target, scope) else {
-        return Ok(vec![]);
-    };
-    let system = analysis::invariance_system(work, &t)?;
-    let mut groups: Vec<((usize, usize), Vec<usize>)> = Vec::new();
-    for (i, label) in system.rows.iter().enumerate() {
-        if label.index.iter().all(|&h| h == 0) {
-            continue; // a constant coefficient (decoupled's off-diagonal means): not a variation
-        }
-        let key = (label.row, label.col);
-        match groups.iter_mut().find(|(k, _)| *k == key) {
-            Some((_, rows)) => rows.push(i),
-            None => groups.push((key, vec![i])),
-        }
-    }
-    Ok(groups.into_iter().map(|(_, rows)| system.a.select_rows(rows.iter())).collect())
+/// The Fourier coefficients of each targeted GIM element (row ≥ column), for a
+/// near-constant target: per element its non-constant coefficients as rows `c = A π`, in
+/// the order of [`Scope::lower`]; and the mean of the element [`Scope::scale`] takes at the
+/// original arm (`mean`), as a row with the sign that makes it `+|M̄|` there.
+pub(super) fn coefficient_rows(
+    work: &Robot,
+    scope: &Scope,
+    mean: &DMatrix<f64>,
+) -> Result<(Vec<DMatrix<f64>>, DVector<f64>)> {
+    let elements = scope.lower();
+    let reference = scope.scale_element(mean);
+    let mut all = elements.clone();
+    all.push(reference);
+    let mut coefficients = analysis::element_coefficients(work, &all)?;
+    let (reference_mean, _) = coefficients.pop().expect("the reference element was pushed");
+    let sign = if mean[reference] < 0.0 { -1.0 } else { 1.0 };
+    Ok((coefficients.into_iter().map(|(_, rows)| rows).collect(), reference_mean * sign))
 }
 
 /// A basis (orthonormal after the column scaling) of the row space of the

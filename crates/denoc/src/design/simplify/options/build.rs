@@ -278,8 +278,12 @@ fn last<T: Copy>(options: &[PerLink<T>], k: usize) -> Option<T> {
 /// use denoc::design::{AlternativeRequest, Lump, SimplifyTarget};
 /// use denoc::design::simplify::options::options_text;
 /// let lump = Some(Lump { keep: 3, at: vec![0.0; 3] });
-/// let a = AlternativeRequest { target: SimplifyTarget::CONSTANT, joints: None, elements: None, lump, allow_free: true };
+/// let a = AlternativeRequest {
+///     target: SimplifyTarget::CONSTANT, joints: None, elements: None, lump, allow_free: true, tolerance: None,
+/// };
 /// assert_eq!(options_text(&a), "--target constant --lump 4-6 --free");
+/// let b = AlternativeRequest { tolerance: Some(0.25), allow_free: false, ..a };
+/// assert_eq!(options_text(&b), "--target constant --lump 4-6 --tolerance 0.25");
 /// ```
 pub fn options_text(request: &AlternativeRequest) -> String {
     let list = |ks: &mut dyn Iterator<Item = String>| ks.collect::<Vec<_>>().join(",");
@@ -300,6 +304,9 @@ pub fn options_text(request: &AlternativeRequest) -> String {
         if l.at.iter().any(|&x| x != 0.0) {
             o += &format!(" --lump-at {}", list(&mut l.at.iter().map(|x| x.to_string())));
         }
+    }
+    if let Some(x) = request.tolerance {
+        o += &format!(" --tolerance {x}");
     }
     if request.allow_free {
         o += " --free";

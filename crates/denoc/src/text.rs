@@ -82,6 +82,39 @@ pub fn fixed_point(x: f64, style: NumberStyle) -> Option<String> {
     Some(if s == "-0" { "0".into() } else { s })
 }
 
+/// Relative size below which a figure is rounding noise: a value under `NOISE` times the
+/// scale it is read against (the largest magnitude of its table column, a link's mass, a
+/// step) is written as 0 ([`chop`]).
+pub const NOISE: f64 = 1e-12;
+
+/// `x`, or 0 when `|x|` is below [`NOISE`] × `scale` (rounding noise); `+0.0` for `-0.0`.
+///
+/// ```
+/// use denoc::text::chop;
+/// // the Fig. 3 arm's link masses: 1e-17 kg beside them is noise, 1 g is not
+/// let fig3 = denoc::model::bundled("saha2006-fig3").unwrap();
+/// let scale = fig3.links().iter().map(|l| l.inertial.mass).fold(0.0, f64::max);
+/// assert_eq!(chop(1e-17, scale), 0.0);
+/// assert_eq!(chop(1e-3, scale), 1e-3);
+/// ```
+pub fn chop(x: f64, scale: f64) -> f64 {
+    if x.abs() < NOISE * scale.abs() {
+        0.0
+    } else {
+        x + 0.0
+    }
+}
+
+/// The largest magnitude of some figures (0 for none): the scale [`chop`] reads a table
+/// column against. Non-finite values are left out.
+///
+/// ```
+/// assert_eq!(denoc::text::column_scale([0.5, -2.0, f64::NAN]), 2.0);
+/// ```
+pub fn column_scale(values: impl IntoIterator<Item = f64>) -> f64 {
+    values.into_iter().filter(|x| x.is_finite()).fold(0.0, |m, x| m.max(x.abs()))
+}
+
 /// The shortest decimal text that parses back to exactly `x` (Rust's `{:?}` of `f64`), with
 /// `-0` written as `0` and a trailing `.0` dropped. Not defined for non-finite `x` (returns
 /// `NaN`/`inf`/`-inf`, which the caller must refuse or spell in its format's own way).

@@ -30,6 +30,7 @@
 //! assert!(balanced.links()[1].inertial.mass > robot.links()[1].inertial.mass);
 //! ```
 
+pub mod bom;
 pub mod counter_mass;
 pub mod envelope;
 pub mod parts;
@@ -42,7 +43,8 @@ pub mod solver;
 use crate::model::{spatial_inertia_of, standard_parameters_of};
 pub use counter_mass::{realize, CounterMasses, PointMass, ThinBar};
 pub use envelope::{arm_length_scale, Ellipsoid, Envelope, DEFAULT_ENVELOPE_RADIUS};
-pub use parts::{bom_csv, build_parts, spread_floor, Material, Part, PartShape, Solid, Unbuildable};
+pub use bom::{bom_csv, bom_rows, BOM_COLUMNS};
+pub use parts::{build_parts, spread_floor, Material, Part, PartShape, Solid, Unbuildable};
 pub use price::{price, BeforeAfter, JointFigures, Price, PriceOptions, Range};
 pub use pseudo_inertia::{project_psd, symmetric_eigen, PseudoInertia};
 pub use simplify::{

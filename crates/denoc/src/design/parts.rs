@@ -460,47 +460,6 @@ impl fmt::Display for Part {
     }
 }
 
-/// The bill of materials as CSV: a header and one row per part — `part, link, material,
-/// shape, mass_kg, x_m, y_m, z_m, axis_x, axis_y, axis_z, size_x_mm, size_y_mm, size_z_mm,
-/// diameter_mm, length_mm` (the unused size columns empty), numbers in full precision.
-///
-/// ```
-/// use denoc::design::{bom_csv, simplify, SimplifyRequest, SimplifyTarget};
-/// let robot = denoc::model::bundled("planar-2r").unwrap();
-/// let design = simplify(&robot, &SimplifyRequest::new(SimplifyTarget::CONSTANT)).unwrap().design().unwrap().clone();
-/// let parts: Vec<_> = design.parts().cloned().collect();
-/// let csv = bom_csv(&parts);
-/// assert!(csv.starts_with("part,link,material,shape,mass_kg"));
-/// assert_eq!(csv.lines().count(), 1 + parts.len());
-/// ```
-pub fn bom_csv(parts: &[Part]) -> String {
-    let mut s = String::from(
-        "part,link,material,shape,mass_kg,x_m,y_m,z_m,axis_x,axis_y,axis_z,size_x_mm,size_y_mm,size_z_mm,diameter_mm,length_mm\n",
-    );
-    for (i, p) in parts.iter().enumerate() {
-        let dims = match &p.solid {
-            Solid::Block { size: [a, b, c], .. } => format!("{},{},{},,", a * 1e3, b * 1e3, c * 1e3),
-            Solid::Cylinder { radius, length } => format!(",,,{},{}", 2e3 * radius, length * 1e3),
-        };
-        s += &format!(
-            "{},{},{},{},{},{},{},{},{},{},{},{}\n",
-            i + 1,
-            p.link + 1,
-            p.material,
-            p.shape(),
-            p.mass,
-            p.position.x,
-            p.position.y,
-            p.position.z,
-            p.axis.x,
-            p.axis.y,
-            p.axis.z,
-            dims
-        );
-    }
-    s
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

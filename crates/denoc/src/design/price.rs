@@ -32,14 +32,11 @@ use crate::dynamics::{self, Workspace};
 use crate::linalg::{ldl, ldl_solve};
 use crate::model::sampling::{ConfigurationSampler, JointSpace};
 use crate::simulate::{mean_gim_diagonal, run, PdGains, Scenario, GAIN_SAMPLES, GAIN_SEED};
-use crate::text::{significant, NumberStyle};
+use crate::text::{chop, column_scale, significant, NumberStyle};
 use crate::{Error, Result, Robot};
 use nalgebra::DMatrix;
 use serde::Serialize;
 use std::fmt;
-
-/// Relative size below which a figure is rounding noise and counts as 0.
-const NOISE: f64 = 1e-12;
 
 /// One figure of the original arm and of the redesign.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -142,7 +139,7 @@ pub fn price(before: &Robot, after: &Robot, options: &PriceOptions) -> Result<Pr
         .links()
         .iter()
         .zip(after.links())
-        .map(|(b, a)| clean(a.inertial.mass - b.inertial.mass, largest))
+        .map(|(b, a)| chop(a.inertial.mass - b.inertial.mass, largest))
         .collect();
     let scenario = Scenario::default();
     let inertia = mean_gim_diagonal(before, GAIN_SAMPLES, GAIN_SEED)?;
@@ -189,7 +186,7 @@ pub fn price(before: &Robot, after: &Robot, options: &PriceOptions) -> Result<Pr
     };
     let [holding_before, holding_after] = holding;
     Ok(Price {
-        added_mass: clean(added_mass_per_link.iter().sum(), largest),
+        added_mass: chop(added_mass_per_link.iter().sum(), largest),
         added_mass_per_link,
         reflected_inertia: BeforeAfter { before: figures(0), after: figures(1) },
         holding_torque: BeforeAfter { before: holding_before, after: holding_after },
@@ -253,15 +250,6 @@ fn gravity_bound(robot: &Robot) -> Result<Vec<f64>> {
     Ok(exact_bounds(robot)?.gravity.into_iter().map(|b| b + 0.0).collect())
 }
 
-/// 0 for a value below [`NOISE`] of `scale`, the value otherwise.
-fn clean(x: f64, scale: f64) -> f64 {
-    if x.abs() < NOISE * scale {
-        0.0
-    } else {
-        x
-    }
-}
-
 /// The lowest frequency (Hz) of `M q̈ + K_p q = 0` for the row-major GIM `m` and
 /// `s = K_p^{1/2}`: √λ_min(S M⁻¹ S) / 2π, M⁻¹ by LDLᵀ (nalgebra's eigenvalues of a
 /// symmetric matrix are sound; only its eigenvector pairing is not, see [`crate::linalg`]).
@@ -282,14 +270,14 @@ fn lowest_frequency(mut m: Vec<f64>, s: &[f64]) -> Result<f64> {
     Ok(lambda.max(0.0).sqrt() / (2.0 * std::f64::consts::PI))
 }
 
-/// `x` in 4 significant digits, 0 below [`NOISE`] of `scale`.
+/// `x` in 4 significant digits, 0 below [`crate::text::NOISE`] of `scale`.
 fn number(x: f64, scale: f64) -> String {
-    significant(clean(x, scale), NumberStyle::PAGE)
+    significant(chop(x, scale), NumberStyle::PAGE)
 }
 
 /// The largest magnitude of a column.
 fn largest<'a>(values: impl IntoIterator<Item = &'a f64>) -> f64 {
-    values.into_iter().fold(0.0, |m, x| m.max(x.abs()))
+    column_scale(values.into_iter().copied())
 }
 
 impl fmt::Display for Price {

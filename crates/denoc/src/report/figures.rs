@@ -1,6 +1,9 @@
-//! The report's charts, built from its data: GIM sweeps, tracking errors, step responses.
+//! The report's charts, built from its data: GIM sweeps, tracking errors, step responses
+//! (under the shared gains and under each arm's own), and the trade-off curve of a redesign.
 
-use super::plots::{LineChart, Series};
+use super::design::DesignSection;
+use super::plots::{LineChart, Series, Style};
+use crate::design::simplify::Pareto;
 use super::ReportData;
 use crate::spatial::JointKind;
 use crate::Robot;
@@ -83,7 +86,7 @@ pub fn gim_charts(data: &ReportData<'_>) -> Vec<LineChart> {
                     label: format!("q{} · {}", line.joint + 1, data.arms[a].name()),
                     points: line.positions.iter().zip(&line.values).map(|(p, v)| (x(*p), *v)).collect(),
                     color: l,
-                    dashed: a > 0,
+                    style: if a > 0 { Style::Dashed } else { Style::Solid },
                 });
             }
         }
@@ -96,6 +99,7 @@ pub fn gim_charts(data: &ReportData<'_>) -> Vec<LineChart> {
                 element_unit(first, sweep.row, sweep.col)
             ),
             series,
+            log_x: false,
         });
     }
     charts
@@ -122,10 +126,11 @@ pub fn tracking_charts(data: &ReportData<'_>, computed: bool) -> Vec<LineChart> 
                         label: arm.name.clone(),
                         points: (0..run.len()).map(|k| (run.time[k], run.q_ref.row(k)[j] - run.q.row(k)[j])).collect(),
                         color: a,
-                        dashed: a > 0,
+                        style: if a > 0 { Style::Dashed } else { Style::Solid },
                     }
                 })
                 .collect(),
+            log_x: false,
         })
         .collect()
 }
@@ -155,11 +160,140 @@ pub fn step_charts(data: &ReportData<'_>) -> Vec<LineChart> {
                     label: String::new(),
                     points: steps.time.iter().copied().zip(response.iter().copied()).collect(),
                     color: c,
-                    dashed: false,
+                    style: Style::Solid,
                 })
                 .collect(),
+            log_x: false,
         })
         .collect()
+}
+
+/// Title of the own-gain step-response chart of `joint` for the arm `arm`.
+pub fn own_gain_title(joint: usize, arm: &str) -> String {
+    format!("Step responses of joint {} under its own gains: {arm}", joint + 1)
+}
+
+/// Title of the trade-off chart.
+pub const TRADE_OFF_TITLE: &str = "Added mass against the GIM variation accepted";
+
+/// Ratio of the largest to the smallest tolerance above which the trade-off chart's x axis
+/// is logarithmic (two decades).
+pub const LOG_AXIS_RATIO: f64 = 100.0;
+
+/// The joint whose own-gain responses differ most between configurations on the first arm
+/// (relative to the designed response's figures), the one [`own_gain_charts`] shows.
+pub fn worst_own_gain_joint(data: &ReportData<'_>) -> usize {
+    let Some(own) = &data.own_gains else { return 0 };
+    let first = &own.arms[0];
+    let v: Vec<f64> = (0..first.figures.len()).map(|j| first.variation(j, &own.designed)).collect();
+    (0..v.len()).fold(0, |best, j| if v[j] > v[best] { j } else { best })
+}
+
+/// One chart per arm: the responses of [`worst_own_gain_joint`] (normalized by the step) under
+/// the arm's own gains from every test configuration, and the designed response dashed.
+pub fn own_gain_charts(data: &ReportData<'_>) -> Vec<LineChart> {
+    let Some(own) = &data.own_gains else { return Vec::new() };
+    let j = worst_own_gain_joint(data);
+    own.arms
+        .iter()
+        .zip(&data.arms)
+        .map(|(arm, robot)| {
+            let step = match robot.joints()[j].kind {
+                JointKind::Revolute => data.options.step_test.step_revolute,
+                JointKind::Prismatic => data.options.step_test.step_prismatic,
+            };
+            let time = &arm.steps.time;
+            let mut series: Vec<Series> = arm.steps.responses[j]
+                .iter()
+                .enumerate()
+                .map(|(c, response)| Series {
+                    label: if c == 0 { format!("{} configurations", arm.steps.configurations.len()) } else { String::new() },
+                    points: time.iter().zip(response).map(|(t, x)| (*t, x / step)).collect(),
+                    color: c,
+                    style: Style::Solid,
+                })
+                .collect();
+            series.push(Series {
+                label: "designed".into(),
+                points: time.iter().copied().zip(own.designed_response.iter().copied()).collect(),
+                color: 6,
+                style: Style::Dashed,
+            });
+            LineChart {
+                title: own_gain_title(j, robot.name()),
+                x_label: "time after the step (s)".into(),
+                y_label: format!("(q{} − q{}(0)) / step", j + 1, j + 1),
+                series,
+                log_x: false,
+            }
+        })
+        .collect()
+}
+
+/// Whether the trade-off chart of `curve` has a logarithmic x axis: when the tolerances
+/// span at least [`LOG_AXIS_RATIO`].
+pub fn trade_off_log_axis(curve: &Pareto) -> bool {
+    let t: Vec<f64> = curve.points.iter().filter_map(|p| p.tolerance).filter(|t| *t > 0.0).collect();
+    let (lo, hi) = t.iter().fold((f64::INFINITY, 0.0_f64), |(a, b), x| (a.min(*x), b.max(*x)));
+    lo.is_finite() && hi / lo >= LOG_AXIS_RATIO
+}
+
+/// Where the exact-constancy level is drawn on the trade-off chart's x axis, which has no
+/// place for a variation of 0: left of the tightest tolerance (a third of it, or its value
+/// less a third of the span on a linear axis).
+fn exact_x(curve: &Pareto, log: bool) -> f64 {
+    let t: Vec<f64> = curve.points.iter().filter_map(|p| p.tolerance).collect();
+    let lo = t.iter().copied().fold(curve.original_variation, f64::min);
+    if log {
+        lo / 3.0
+    } else {
+        (lo - (curve.original_variation - lo) / 3.0).max(0.0)
+    }
+}
+
+/// The trade-off chart of a redesign: the least added mass for each tolerance of the curve,
+/// from the original arm at its own variation (0 kg) to the tightest tolerance (line through
+/// dots), the exact design's mass as a dashed level, and the chosen design as a marker — at
+/// its tolerance, or on the exact level's left end for an exact design.
+pub fn trade_off_chart(design: &DesignSection, curve: &Pareto) -> LineChart {
+    let log = trade_off_log_axis(curve);
+    let left = exact_x(curve, log);
+    let mut points = vec![(curve.original_variation, 0.0)];
+    points.extend(curve.points.iter().filter_map(|p| Some((p.tolerance?, p.added_mass?))));
+    let mut series = vec![Series {
+        label: "least added mass (the original: 0 kg)".into(),
+        points,
+        color: 0,
+        style: Style::LineAndDots,
+    }];
+    if let Some(exact) = curve.points.iter().find(|p| p.tolerance.is_none()).and_then(|p| p.added_mass) {
+        series.push(Series {
+            label: format!("exact constancy: {} kg", super::html::num(exact)),
+            points: vec![(left, exact), (curve.original_variation, exact)],
+            color: 6,
+            style: Style::Dashed,
+        });
+    }
+    let (x, what) = match design.tolerance {
+        Some(t) => (t, format!("tolerance {}", super::html::num(t))),
+        None => (left, "exact".to_string()),
+    };
+    series.push(Series {
+        label: format!("chosen design: {what}, {} kg", super::html::num(design.added_mass)),
+        points: vec![(x, design.added_mass)],
+        color: 1,
+        style: Style::Marker,
+    });
+    LineChart {
+        title: TRADE_OFF_TITLE.into(),
+        x_label: format!(
+            "GIM variation accepted (relative{})",
+            if log { "; log scale" } else { "" }
+        ),
+        y_label: "added mass (kg)".into(),
+        series,
+        log_x: log,
+    }
 }
 
 #[cfg(test)]

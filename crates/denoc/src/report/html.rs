@@ -5,7 +5,7 @@ use super::figures::{self, element_name, element_unit, law_name, position_unit};
 use super::plots::{svg, LineChart, CHART_SIZE};
 use super::ReportData;
 use crate::simulate::Outcome;
-use crate::text::{significant, xml_escape, NumberStyle};
+use crate::text::{chop, column_scale, significant, xml_escape, NumberStyle};
 use crate::Result;
 use std::fmt::Write;
 
@@ -17,17 +17,25 @@ th{background:#f0f4f8}td.n{text-align:right;font-variant-numeric:tabular-nums}\
 figure{margin:0;border:1px solid #e4e4e4}p.note{color:#555;font-size:13px;max-width:900px}";
 
 /// A number for the page ([`NumberStyle::PAGE`]: 4 significant digits).
-fn num(x: f64) -> String {
+pub(super) fn num(x: f64) -> String {
     significant(x, NumberStyle::PAGE)
 }
 
-fn triple(v: &[f64]) -> String {
+/// A table column: every value by [`num`], rounding noise (below [`crate::text::NOISE`] of
+/// the column's largest magnitude) as 0.
+pub(super) fn column(values: &[f64]) -> Vec<String> {
+    let scale = column_scale(values.iter().copied());
+    values.iter().map(|x| num(chop(*x, scale))).collect()
+}
+
+/// `(x, y, z)` of [`num`]s.
+pub(super) fn triple(v: &[f64]) -> String {
     format!("({})", v.iter().map(|x| num(*x)).collect::<Vec<_>>().join(", "))
 }
 
 /// A table from a header row and body rows (cells already escaped; cells made of numbers
 /// only are right-aligned).
-fn table(out: &mut String, header: &[String], rows: &[(bool, Vec<String>)]) {
+pub(super) fn table(out: &mut String, header: &[String], rows: &[(bool, Vec<String>)]) {
     out.push_str("<table><tr>");
     for h in header {
         let _ = write!(out, "<th>{h}</th>");
@@ -36,7 +44,7 @@ fn table(out: &mut String, header: &[String], rows: &[(bool, Vec<String>)]) {
     for (highlight, row) in rows {
         out.push_str(if *highlight { "<tr class=\"changed\">" } else { "<tr>" });
         for cell in row {
-            let numeric = !cell.is_empty() && cell.chars().all(|c| c.is_ascii_digit() || "+-.e(), →%".contains(c));
+            let numeric = !cell.is_empty() && cell.chars().all(|c| c.is_ascii_digit() || "+-.e(), →%–".contains(c));
             let _ = write!(out, "{}{cell}</td>", if numeric { "<td class=\"n\">" } else { "<td>" });
         }
         out.push_str("</tr>\n");
@@ -44,84 +52,14 @@ fn table(out: &mut String, header: &[String], rows: &[(bool, Vec<String>)]) {
     out.push_str("</table>\n");
 }
 
-fn figures_block(out: &mut String, charts: &[LineChart]) -> Result<()> {
+/// The charts side by side.
+pub(super) fn figures_block(out: &mut String, charts: &[LineChart]) -> Result<()> {
     out.push_str("<div class=\"figs\">\n");
     for c in charts {
         let _ = writeln!(out, "<figure>{}</figure>", svg(c, CHART_SIZE)?);
     }
     out.push_str("</div>\n");
     Ok(())
-}
-
-/// Section: the summary of a comparison — the verdict on each arm, and the price of going
-/// from the first arm to the second ([`crate::design::price()`]).
-fn summary(out: &mut String, data: &ReportData<'_>) {
-    let Some(price) = &data.price else { return };
-    out.push_str("<h2>Summary</h2>\n");
-    let verdicts: Vec<String> = data
-        .arms
-        .iter()
-        .zip(&data.analyses)
-        .map(|(arm, analysis)| {
-            let verdict = match analysis {
-                Ok(a) => {
-                    let varying = a.elements.iter().filter(|e| e.value.class.as_str() == "varying").count();
-                    if varying == 0 {
-                        "its GIM is constant: no Coriolis or centrifugal terms, each motor sees a fixed inertia"
-                            .to_string()
-                    } else {
-                        format!("{varying} of {} GIM elements vary with the configuration", a.elements.len())
-                    }
-                }
-                Err(_) => "not analysed".to_string(),
-            };
-            format!("<li><b>{}</b>: {verdict}</li>", xml_escape(arm.name()))
-        })
-        .collect();
-    let _ = writeln!(out, "<ul>{}</ul>", verdicts.join(""));
-    let _ = writeln!(
-        out,
-        "<h3>The price</h3><p class=\"note\">From {} to {}: added mass {} kg ({}); the first natural frequency under \
-         the first arm's PD gains {} Hz → {} Hz. Per joint, over {} seeded configurations (holding torque: the largest \
-         sampled |g_i|, and its bound from the exact Fourier coefficients); the demo move tracked by both arms with the \
-         first arm's gains.</p>",
-        xml_escape(data.arms[0].name()),
-        xml_escape(data.arms[1].name()),
-        num(price.added_mass),
-        price.added_mass_per_link.iter().enumerate().map(|(k, m)| format!("link {}: {}", k + 1, num(*m))).collect::<Vec<_>>().join(", "),
-        num(price.natural_frequency.before),
-        num(price.natural_frequency.after),
-        price.samples
-    );
-    let r = &price.reflected_inertia;
-    let pair =
-        |v: &crate::design::BeforeAfter<Vec<f64>>, i: usize| format!("{} → {}", num(v.before[i]), num(v.after[i]));
-    let range = |x: &crate::design::Range| format!("{} ({} to {})", num(x.mean), num(x.min), num(x.max));
-    let rows: Vec<(bool, Vec<String>)> = (0..r.before.len())
-        .map(|i| {
-            let mut row = vec![
-                (i + 1).to_string(),
-                range(&r.before[i]),
-                range(&r.after[i]),
-                pair(&price.holding_torque, i),
-                pair(&price.holding_torque_bound, i),
-            ];
-            if let (Some(peak), Some(rms)) = (&price.demo_peak_torque, &price.demo_rms_torque) {
-                row.push(pair(peak, i));
-                row.push(pair(rms, i));
-            }
-            (false, row)
-        })
-        .collect();
-    let mut head: Vec<String> =
-        ["joint", "motor inertia before: mean (min to max)", "after", "holding torque", "its bound"]
-            .map(String::from)
-            .to_vec();
-    if price.demo_peak_torque.is_some() {
-        head.push("demo peak torque".into());
-        head.push("demo RMS torque".into());
-    }
-    table(out, &head, &rows);
 }
 
 /// Section: the models, and what changed per link.
@@ -155,26 +93,24 @@ fn models(out: &mut String, data: &ReportData<'_>) {
         .map(|s| s.to_string())
         .collect();
     let arrow = |a: String, b: String| if a == b { a } else { format!("{a} → {b}") };
-    // rounding noise (below 1e-12 of its column's largest magnitude) shows as 0
-    let column_scale =
-        |f: &dyn Fn(&super::LinkChange) -> Vec<f64>| changes.iter().flat_map(f).map(f64::abs).fold(0.0, f64::max);
-    let com_scale = column_scale(&|c| c.com.concat());
-    let inertia_scale = column_scale(&|c| c.inertia.concat());
-    let clean = |v: &[f64], scale: f64| -> Vec<f64> {
-        v.iter().map(|&x| if x.abs() < 1e-12 * scale { 0.0 } else { x }).collect()
-    };
+    // rounding noise (below NOISE of its column's largest magnitude) shows as 0
+    let com_scale = column_scale(changes.iter().flat_map(|c| c.com.concat()));
+    let inertia_scale = column_scale(changes.iter().flat_map(|c| c.inertia.concat()));
+    let clean = |v: &[f64], scale: f64| -> Vec<f64> { v.iter().map(|&x| chop(x, scale)).collect() };
     let rows: Vec<(bool, Vec<String>)> = changes
         .iter()
         .map(|c| {
-            (
-                c.changed(),
-                vec![
-                    format!("{} {}", c.link + 1, xml_escape(&c.name)),
-                    arrow(num(c.mass[0]), num(c.mass[1])),
-                    arrow(triple(&clean(&c.com[0], com_scale)), triple(&clean(&c.com[1], com_scale))),
-                    arrow(triple(&clean(&c.inertia[0], inertia_scale)), triple(&clean(&c.inertia[1], inertia_scale))),
-                ],
-            )
+            let (com, inertia) = (|k: usize| triple(&clean(&c.com[k], com_scale)), |k: usize| {
+                triple(&clean(&c.inertia[k], inertia_scale))
+            });
+            let name = format!("{} {}", c.link + 1, xml_escape(&c.name));
+            // a link that did not change (within CHANGE_RTOL) shows its values once, no arrow
+            let row = if c.changed() {
+                vec![name, arrow(num(c.mass[0]), num(c.mass[1])), arrow(com(0), com(1)), arrow(inertia(0), inertia(1))]
+            } else {
+                vec![name, num(c.mass[0]), com(0), inertia(0)]
+            };
+            (c.changed(), row)
         })
         .collect();
     table(out, &header, &rows);
@@ -223,7 +159,8 @@ fn gim(out: &mut String, data: &ReportData<'_>) -> Result<()> {
                     (true, false) => "constant",
                     _ => "varying",
                 };
-                row.extend([num(x.min), num(x.max), num(x.amplitude()), class.to_string()]);
+                let shown = |v: f64| num(chop(v, scales[a]));
+                row.extend([shown(x.min), shown(x.max), shown(x.amplitude()), class.to_string()]);
             }
             (false, row)
         })
@@ -241,15 +178,19 @@ fn metrics_table(out: &mut String, data: &ReportData<'_>, pick: &dyn Fn(&super::
             header.push(format!("{what}<br>{name}"));
         }
     }
+    let outcomes: Vec<&Outcome> = data.tracking.arms.iter().map(pick).collect();
+    // one column per measure and arm, rounding noise as 0
+    let mut columns: Vec<Vec<String>> = Vec::new();
+    let measures: [fn(&Outcome) -> &[f64]; 3] =
+        [|o| &o.metrics.rms_error, |o| &o.metrics.peak_error, |o| &o.metrics.peak_torque];
+    for measure in measures {
+        columns.extend(outcomes.iter().map(|o| column(measure(o))));
+    }
+    columns.extend(outcomes.iter().map(|o| o.coupling_share.iter().map(|s| format!("{:.1} %", 100.0 * s)).collect()));
     let rows: Vec<(bool, Vec<String>)> = (0..first.dof())
         .map(|j| {
-            let unit = position_unit(first, j);
-            let mut row = vec![format!("{} ({unit})", j + 1)];
-            let outcomes: Vec<&Outcome> = data.tracking.arms.iter().map(pick).collect();
-            row.extend(outcomes.iter().map(|o| num(o.metrics.rms_error[j])));
-            row.extend(outcomes.iter().map(|o| num(o.metrics.peak_error[j])));
-            row.extend(outcomes.iter().map(|o| num(o.metrics.peak_torque[j])));
-            row.extend(outcomes.iter().map(|o| format!("{:.1} %", 100.0 * o.coupling_share[j])));
+            let mut row = vec![format!("{} ({})", j + 1, position_unit(first, j))];
+            row.extend(columns.iter().map(|c| c[j].clone()));
             (false, row)
         })
         .collect();
@@ -293,12 +234,54 @@ fn tracking(out: &mut String, data: &ReportData<'_>) -> Result<()> {
         .map(|j| (false, vec![(j + 1).to_string(), num(t.inertia[j]), num(t.gains.kp[j]), num(t.gains.kd[j])]))
         .collect();
     table(out, &header, &rows);
+    shared_gain_note(out, data);
     let _ = writeln!(out, "<h3>Independent-joint {law}, shared gains</h3>");
     metrics_table(out, data, &|a| &a.independent);
     figures_block(out, &figures::tracking_charts(data, false))?;
     out.push_str("<h3>Computed torque</h3>\n");
     metrics_table(out, data, &|a| &a.computed_torque);
     figures_block(out, &figures::tracking_charts(data, true))
+}
+
+/// What the shared gains mean for the other arms: the inertia each of their motors sees
+/// (their own mean GIM diagonal) against the one the gains were placed for, and the loop a
+/// joint alone then has (ω/√r, ζ/√r for a ratio r).
+fn shared_gain_note(out: &mut String, data: &ReportData<'_>) {
+    let Some(own) = &data.own_gains else { return };
+    let first = &own.arms[0];
+    let b = data.tracking.bandwidth;
+    for arm in &own.arms[1..] {
+        let ratio: Vec<f64> = arm.inertia.iter().zip(&first.inertia).map(|(m, m0)| m / m0).collect();
+        let heavier = ratio.iter().filter(|r| **r > 1.0 + super::own_gains::SAME_RESPONSE_RTOL).count();
+        let lighter = ratio.iter().filter(|r| **r < 1.0 - super::own_gains::SAME_RESPONSE_RTOL).count();
+        let words = match (heavier, lighter) {
+            (0, 0) => "the inertia the gains were placed for".to_string(),
+            (h, 0) => format!("more inertia than the gains were placed for on {h} of {} joints", ratio.len()),
+            (0, l) => format!("less inertia than the gains were placed for on {l} of {} joints", ratio.len()),
+            (h, l) => format!("more inertia on {h} and less on {l} joints than the gains were placed for"),
+        };
+        // a PD loop m_i r ë + ζ-ω gains of m_i: ω/√r and ζ/√r (a PID has a third pole)
+        let pd_loop = if data.tracking.controller == crate::simulate::ControllerKind::Pid {
+            String::new()
+        } else {
+            format!(
+                ", so with the shared gains a joint alone has natural frequency ω/√r = {} rad/s and damping ratio \
+                 ζ/√r = {}, not the designed {} rad/s and {}",
+                triple(&ratio.iter().map(|r| b.omega / r.sqrt()).collect::<Vec<_>>()),
+                triple(&ratio.iter().map(|r| b.zeta / r.sqrt()).collect::<Vec<_>>()),
+                num(b.omega),
+                num(b.zeta),
+            )
+        };
+        let _ = writeln!(
+            out,
+            "<p class=\"note\">{}'s motors see {words}: its own mean GIM diagonal is r = {} times {}'s{pd_loop}. \
+             Each arm under gains tuned to its own GIM: in the summary (What the control gains).</p>",
+            xml_escape(&arm.name),
+            triple(&ratio),
+            xml_escape(&first.name),
+        );
+    }
 }
 
 /// Section: the step-response test.
@@ -310,21 +293,26 @@ fn steps(out: &mut String, data: &ReportData<'_>) -> Result<()> {
         "<p class=\"note\">Each joint in turn steps by {} rad ({} m if prismatic) from each of {} configurations \
          drawn from the joint ranges (seeded, away from the limits), at rest, the other set-points held, under \
          independent-joint PD{} with the shared gains above; {} s simulated, compared every {} s. Spread: the \
-         largest difference between two configurations' responses q(t) − q(0), over all joints and times. An arm \
-         with a constant GIM answers the same everywhere (spread at rounding level).</p>",
+         largest difference between two configurations' responses q(t) − q(0), over all joints and times; 0 when \
+         below {} of the step (rounding noise). An arm with a constant GIM answers the same everywhere.</p>",
         num(s.step_revolute),
         num(s.step_prismatic),
         data.steps[0].configurations.len(),
         if s.gravity_compensation { " + gravity compensation" } else { "" },
         num(s.duration),
         num(s.output_step),
+        num(crate::text::NOISE),
     );
     let mut header = vec!["stepped joint".to_string()];
     header.extend(data.arms.iter().map(|a| format!("spread: {} (rad, m)", xml_escape(a.name()))));
     let rows: Vec<(bool, Vec<String>)> = (0..data.arms[0].dof())
         .map(|j| {
             let mut row = vec![(j + 1).to_string()];
-            row.extend(data.steps.iter().map(|st| num(st.per_joint[j])));
+            let step = match data.arms[0].joints()[j].kind {
+                crate::spatial::JointKind::Revolute => s.step_revolute,
+                crate::spatial::JointKind::Prismatic => s.step_prismatic,
+            };
+            row.extend(data.steps.iter().map(|st| num(chop(st.per_joint[j], step))));
             (false, row)
         })
         .collect();
@@ -398,7 +386,7 @@ pub fn page(data: &ReportData<'_>) -> Result<String> {
          angles in radians, joints numbered from 1 (base). Self-contained: no scripts, no external resources.</p>",
         env!("CARGO_PKG_VERSION")
     );
-    summary(&mut out, data);
+    super::summary::summary(&mut out, data)?;
     models(&mut out, data);
     gim(&mut out, data)?;
     conditions(&mut out, data);

@@ -23,11 +23,14 @@
 //! ```
 
 mod compare;
+mod design;
 pub mod figures;
 mod gim_sweep;
 mod html;
+pub mod own_gains;
 pub mod plots;
 mod step;
+mod summary;
 
 pub use compare::{
     check_comparable, compare_tracking, link_changes, ArmRuns, LinkChange, TrackingComparison, CHANGE_RTOL,
@@ -35,6 +38,8 @@ pub use compare::{
 pub use gim_sweep::{
     joint_range, sample_configurations, sampled_ranges, sweep_gim, ElementRange, ElementSweep, SweepLine,
 };
+pub use design::{trade_off, DesignSection};
+pub use own_gains::{designed_step, own_gain_steps, OwnGainArm, OwnGains, StepFigures, SAME_RESPONSE_RTOL};
 pub use step::{step_spread, StepSpread, StepTest};
 
 use crate::simulate::{demo, Bandwidth, ControllerKind, Method, PointToPoint, SimulationOptions};
@@ -217,8 +222,14 @@ pub struct ReportData<'a> {
     pub analyses: Vec<std::result::Result<crate::analysis::Analysis, String>>,
     /// The price of going from the first arm to the second ([`crate::design::price()`]: added
     /// mass, motor inertia, holding and demo torques, first natural frequency), when there are
-    /// two with the same kinematics.
+    /// two with the same kinematics (a design's own, [`DesignSection::price`], for a report on
+    /// a design).
     pub price: Option<crate::design::Price>,
+    /// Each arm under PD tuned to its own GIM, stepped from the step test's configurations
+    /// ([`own_gain_steps`]), when there are two arms.
+    pub own_gains: Option<OwnGains>,
+    /// The redesign the report is about ([`render_design`]), `None` for two arms.
+    pub design: Option<DesignSection>,
     /// The settings used.
     pub options: ReportOptions,
 }
@@ -230,6 +241,16 @@ pub struct ReportData<'a> {
 /// [`ReportOptions::check`] for a bad or too large setting; the errors of the kernels and
 /// simulations.
 pub fn build<'a>(first: &'a Robot, other: Option<&'a Robot>, options: &ReportOptions) -> Result<ReportData<'a>> {
+    build_with_price(first, other, options, None)
+}
+
+/// [`build`], with the price given (a design's) instead of computed.
+fn build_with_price<'a>(
+    first: &'a Robot,
+    other: Option<&'a Robot>,
+    options: &ReportOptions,
+    price: Option<crate::design::Price>,
+) -> Result<ReportData<'a>> {
     options.check(first.dof())?;
     let mut arms = vec![first];
     if let Some(other) = other {
@@ -243,10 +264,17 @@ pub fn build<'a>(first: &'a Robot, other: Option<&'a Robot>, options: &ReportOpt
     let changes = other.map(|o| link_changes(first, o)).transpose()?;
     let tracking = compare_tracking(&arms, options.controller, options.bandwidth)?;
     let configurations = sample_configurations(first, options.step_configurations, 0.2, options.seed);
-    let steps = arms
+    let steps: Vec<StepSpread> = arms
         .iter()
         .map(|a| step_spread(a, &tracking.gains, &configurations, &options.step_test))
         .collect::<Result<_>>()?;
+    // the shared gains are the first arm's own: its run is reused
+    let own_gains = other
+        .map(|_| {
+            let known = Some((&tracking.gains, &steps[0]));
+            own_gain_steps(&arms, options.bandwidth, &configurations, &options.step_test, known)
+        })
+        .transpose()?;
     let analysis_options = crate::analysis::AnalyzeOptions { conditions: true, ..Default::default() };
     let analyses =
         arms.iter().map(|a| crate::analysis::analyze(a, &analysis_options).map_err(|e| e.to_string())).collect();
@@ -256,7 +284,10 @@ pub fn build<'a>(first: &'a Robot, other: Option<&'a Robot>, options: &ReportOpt
         demo: true,
     };
     // arms with other kinematics (a comparison needs only the same joints) have no price
-    let price = other.and_then(|o| crate::design::price(first, o, &price_options).ok());
+    let price = match price {
+        Some(p) => Some(p),
+        None => other.and_then(|o| crate::design::price(first, o, &price_options).ok()),
+    };
     Ok(ReportData {
         arms,
         nominal,
@@ -268,6 +299,8 @@ pub fn build<'a>(first: &'a Robot, other: Option<&'a Robot>, options: &ReportOpt
         steps,
         analyses,
         price,
+        own_gains,
+        design: None,
         options: options.clone(),
     })
 }
@@ -279,6 +312,32 @@ pub fn build<'a>(first: &'a Robot, other: Option<&'a Robot>, options: &ReportOpt
 /// As [`build`].
 pub fn render(first: &Robot, other: Option<&Robot>, options: &ReportOptions) -> Result<String> {
     html::page(&build(first, other, options)?)
+}
+
+/// The report on a redesign of `original` ([`DesignSection`]: the arm `denoc simplify` made,
+/// its parts, price and trade-off curve) as one self-contained HTML page: the comparison of
+/// [`render`] with the redesign, whose summary also shows the part list, the trade-off curve
+/// with the design marked (or why there is none), and each arm under PD tuned to its own GIM.
+///
+/// # Errors
+/// As [`build`] (the redesign must have the original's joints).
+///
+/// ```
+/// use denoc::design::{simplify, SimplifyRequest, SimplifyTarget};
+/// use denoc::report::{render_design, DesignSection, ReportOptions};
+/// let fig3 = denoc::model::bundled("saha2006-fig3").unwrap();
+/// let request = SimplifyRequest::new(SimplifyTarget::CONSTANT);
+/// let design = simplify(&fig3, &request).unwrap().design().unwrap().clone();
+/// let section = DesignSection::new(&design, &request, Err("not computed here".into()));
+/// let html = render_design(&fig3, &section, &ReportOptions::quick()).unwrap();
+/// // every part's mass is in the part list, and the page says why there is no curve
+/// assert!(design.parts().all(|p| html.contains(&format!("{:.4}", p.mass))));
+/// assert!(html.contains("No trade-off curve: not computed here."));
+/// ```
+pub fn render_design(original: &Robot, design: &DesignSection, options: &ReportOptions) -> Result<String> {
+    let mut data = build_with_price(original, Some(&design.robot), options, Some(design.price.clone()))?;
+    data.design = Some(design.clone());
+    html::page(&data)
 }
 
 #[cfg(test)]
@@ -297,9 +356,12 @@ pub(crate) mod tests {
         let original = crate::model::bundled("saha2006-fig3").unwrap();
         let constant = constant_fig3();
         let html = render(&original, Some(&constant), &ReportOptions::quick()).unwrap();
-        // 5 GIM sweeps, 3 + 3 tracking errors, 2 step-response charts
-        assert_eq!(html.matches("<svg").count(), 13);
+        // 2 own-gain step charts, 5 GIM sweeps, 3 + 3 tracking errors, 2 step-response charts
+        assert_eq!(html.matches("<svg").count(), 15);
+        let own = figures::worst_own_gain_joint(&build(&original, Some(&constant), &ReportOptions::quick()).unwrap());
         for title in [
+            figures::own_gain_title(own, "saha2006-fig3").as_str(),
+            figures::own_gain_title(own, "saha2006-fig3-constant").as_str(),
             "GIM element i11 along each joint",
             "GIM element i32 along each joint",
             "Tracking error of joint 3 under PD + gravity",
@@ -310,6 +372,9 @@ pub(crate) mod tests {
         }
         assert!(html.contains("What changed per link"));
         assert!(html.contains("Conditions for a constant GIM"));
+        assert!(html.contains("What the control gains: each arm under its own gains"));
+        // not a design: no part list, no curve
+        assert!(!html.contains("<h3>The design</h3>") && !html.contains("<h3>The trade-off</h3>"));
         // the exact analysis of the original names Fig. 3's i32 condition (mass centre of link 3 on axis 3)
         assert!(html.contains("h3x = 0"), "conditions of i32 missing");
         assert!(html.contains("<tr class=\"changed\"><td>2 link2</td>"));
@@ -317,6 +382,76 @@ pub(crate) mod tests {
         for url in html.match_indices("http").map(|(i, _)| &html[i..(i + 40).min(html.len())]) {
             assert!(url.starts_with("http://www.w3.org/"), "external reference {url}");
         }
+    }
+
+    /// The cells of the first table row whose first cell is `first` (tags stripped).
+    fn row(html: &str, first: &str) -> Vec<String> {
+        let start = html.find(&format!("<td>{first}</td>")).unwrap_or_else(|| panic!("no row {first}"));
+        let end = start + html[start..].find("</tr>").unwrap();
+        html[start..end].split("</td>").filter_map(|c| c.rsplit_once('>').map(|(_, text)| text.to_string())).collect()
+    }
+
+    #[test]
+    fn a_design_report_shows_the_parts_the_curve_with_the_choice_and_each_arm_under_its_own_gains() {
+        use crate::design::{simplify, SimplifyRequest, SimplifyTarget};
+        let fig3 = crate::model::bundled("saha2006-fig3").unwrap();
+        let request = SimplifyRequest::new(SimplifyTarget::CONSTANT);
+        let design = simplify(&fig3, &request).unwrap().design().unwrap().clone();
+        let section = DesignSection::new(&design, &request, trade_off(&fig3, &request));
+        // 1 s steps: the designed critically damped loop settles in 0.58 s
+        let quick = ReportOptions::quick();
+        let options = ReportOptions { step_test: StepTest { duration: 1.0, ..quick.step_test.clone() }, ..quick };
+        let mut data = build_with_price(&fig3, Some(&design.robot), &options, Some(design.price.clone())).unwrap();
+        data.design = Some(section.clone());
+        let html = html::page(&data).unwrap();
+        // the part list: every part's mass, link and size
+        assert!(html.contains("<h3>The design</h3>"));
+        assert!(design.parts().count() > 0);
+        for p in design.parts() {
+            assert!(html.contains(&format!("<td class=\"n\">{:.4}</td>", p.mass)), "no part of {} kg", p.mass);
+            assert!(html.contains(&p.dimensions_mm()));
+        }
+        // the curve, drawn, with the chosen (exact) design marked on the exact level
+        let curve = section.curve.as_ref().unwrap();
+        assert!(html.contains(&format!("<title>{}</title>", figures::TRADE_OFF_TITLE)));
+        let chart = figures::trade_off_chart(&section, curve);
+        assert!(chart.log_x, "tolerances from 0.47 to 0.00094 span decades");
+        let chosen: Vec<_> = chart.series.iter().filter(|s| s.style == plots::Style::Marker).collect();
+        assert_eq!(chosen.len(), 1);
+        assert!(chosen[0].label.starts_with("chosen design: exact"));
+        let level = chart.series.iter().find(|s| s.style == plots::Style::Dashed).unwrap();
+        assert_eq!(chosen[0].points, [level.points[0]]);
+        let exact = curve.points.last().unwrap().added_mass.unwrap();
+        assert!((exact - design.added_mass).abs() < 1e-9 * exact);
+        let drawn = plots::svg(&chart, plots::CHART_SIZE).unwrap();
+        let marker = format!("r=\"{}\"", plots::MARKER_RADIUS);
+        assert!(drawn.matches(&marker).count() >= 2, "no marker of radius {} in\n{drawn}", plots::MARKER_RADIUS);
+        assert!(html.contains(&drawn));
+        // each arm under its own gains: the redesign answers alike at every configuration, the original not
+        let own = data.own_gains.as_ref().unwrap();
+        let (original, redesign) = (&own.arms[0], &own.arms[1]);
+        for j in 0..3 {
+            assert!(redesign.variation(j, &own.designed) < 1e-9, "joint {}", j + 1);
+            assert!(redesign.steps.per_joint[j] < 1e-12, "joint {}: {}", j + 1, redesign.steps.per_joint[j]);
+        }
+        assert!(original.steps.per_joint.iter().all(|s| *s > 1e-4), "{:?}", original.steps.per_joint);
+        assert!(original.variation(0, &own.designed) > SAME_RESPONSE_RTOL);
+        // the redesign's gains come from its constant diagonal, the original's from its mean one
+        let diagonal = crate::simulate::gim_diagonal(&design.robot, &[0.1, 0.2, 0.3]).unwrap();
+        assert!(redesign.inertia.iter().zip(&diagonal).all(|(m, d)| (m - d).abs() < 1e-12 * d));
+        assert_eq!(original.gains, data.tracking.gains);
+        // the words follow the numbers
+        assert!(html.contains("<b>saha2006-fig3-constant</b>: the same response at all 3 configurations"));
+        assert!(html.contains("<b>saha2006-fig3</b>: the response changes with the configuration"));
+        // the shared-gain section says why the heavier redesign tracks worse with the original's gains
+        assert!(html.contains("saha2006-fig3-constant's motors see more inertia than the gains were placed for"));
+        // an unchanged link shows no change; the price writes rounding noise as 0
+        let link1 = row(&html, "1 link1");
+        assert!(link1.iter().all(|c| !c.contains('→')), "{link1:?}");
+        assert!(html.contains("link 1: 0,"), "link 1 gained mass?");
+        // the redesign's constant elements have amplitude 0, not 1e-17
+        let i11 = row(&html, "i11");
+        assert_eq!((i11[1].as_str(), i11[8].as_str(), i11[9].as_str()), ("kg·m²", "0", "constant"), "{i11:?}");
     }
 
     #[test]

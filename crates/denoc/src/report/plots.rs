@@ -1,12 +1,15 @@
 //! Line charts as inline SVG (the `plotters` crate's SVG backend: pure Rust, no fonts read,
 //! no files, no network).
 //!
-//! A chart is described as data ([`LineChart`]) and drawn by [`svg`]; the SVG it returns
-//! carries the chart's title as its accessible `<title>` element, so a page can be checked
-//! for its plots by title.
+//! A chart is described as data ([`LineChart`]: lines, dashed lines, lines through dots,
+//! single marked points; a linear or a logarithmic x axis) and drawn by [`svg`]; the SVG it
+//! returns carries the chart's title as its accessible `<title>` element, so a page can be
+//! checked for its plots by title.
 
 use crate::text::{fixed_point, xml_escape, NumberStyle};
 use crate::{Error, Result};
+use plotters::coord::ranged1d::ValueFormatter;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 /// Colours of successive series (colour-blind-safe, after Okabe & Ito).
@@ -23,17 +26,38 @@ const PALETTE: [RGBColor; 7] = [
 /// Default size of a chart in pixels (width, height).
 pub const CHART_SIZE: (u32, u32) = (560, 340);
 
+/// Radius (pixels) of the dots of [`Style::LineAndDots`].
+const DOT_RADIUS: i32 = 3;
+
+/// Radius (pixels) of a [`Style::Marker`] point.
+pub const MARKER_RADIUS: i32 = 7;
+
+/// How a series is drawn.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Style {
+    /// A solid line (the first arm of a comparison).
+    Solid,
+    /// A dashed line (the second arm of a comparison, a reference level).
+    Dashed,
+    /// A solid line with a dot on every point (a curve of a few computed points).
+    LineAndDots,
+    /// A large filled circle with a black rim on every point, no line (a point singled out,
+    /// e.g. the chosen design on a trade-off curve).
+    Marker,
+}
+
 /// One line of a chart.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Series {
     /// Legend text.
     pub label: String,
-    /// (x, y) points in drawing order; non-finite points are left out.
+    /// (x, y) points in drawing order; non-finite points (and, on a logarithmic x axis, points
+    /// with x ≤ 0) are left out.
     pub points: Vec<(f64, f64)>,
     /// Index into the palette (taken modulo its length).
     pub color: usize,
-    /// Dashed instead of solid (the second arm of a comparison).
-    pub dashed: bool,
+    /// How it is drawn.
+    pub style: Style,
 }
 
 /// A line chart: title, axis labels and its series.
@@ -47,6 +71,8 @@ pub struct LineChart {
     pub y_label: String,
     /// The lines.
     pub series: Vec<Series>,
+    /// A logarithmic x axis (for values spanning decades); linear when false.
+    pub log_x: bool,
 }
 
 /// A number for an axis tick: the page's fixed-point form ([`NumberStyle::PAGE`]), outside
@@ -70,13 +96,26 @@ fn padded_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (mid - half, mid + half)
 }
 
+/// The range of the positive finite values for a logarithmic axis, widened by 25 % of their
+/// span in decades at both ends (at least a factor 1.5): a point never sits on the frame.
+fn log_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = values
+        .filter(|v| v.is_finite() && *v > 0.0)
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)));
+    if !lo.is_finite() {
+        return (0.1, 1.0);
+    }
+    let pad = ((hi / lo).log10() * 0.25).max(1.5f64.log10());
+    (lo / 10f64.powf(pad), hi * 10f64.powf(pad))
+}
+
 /// Draw `chart` as a standalone `<svg>` element of `size` pixels.
 ///
 /// # Errors
 /// [`Error::Output`] naming the chart when the drawing fails (it does not for finite data).
 ///
 /// ```
-/// use denoc::report::plots::{svg, LineChart, Series, CHART_SIZE};
+/// use denoc::report::plots::{svg, LineChart, Series, Style, CHART_SIZE};
 /// let chart = LineChart {
 ///     title: "A sine".into(),
 ///     x_label: "t (s)".into(),
@@ -85,8 +124,9 @@ fn padded_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
 ///         label: "sin t".into(),
 ///         points: (0..50).map(|k| (k as f64 * 0.1, (k as f64 * 0.1).sin())).collect(),
 ///         color: 0,
-///         dashed: false,
+///         style: Style::Solid,
 ///     }],
+///     log_x: false,
 /// };
 /// let text = svg(&chart, CHART_SIZE).unwrap();
 /// assert!(text.starts_with("<svg") && text.contains("<title>A sine</title>"));
@@ -105,19 +145,71 @@ pub fn svg(chart: &LineChart, size: (u32, u32)) -> Result<String> {
 
 /// The plotters part of [`svg`].
 fn draw(chart: &LineChart, size: (u32, u32), out: &mut String) -> std::result::Result<(), Box<dyn std::error::Error>> {
-    let (x0, x1) = padded_range(chart.series.iter().flat_map(|s| s.points.iter().map(|p| p.0)));
+    let xs = || chart.series.iter().flat_map(|s| s.points.iter().map(|p| p.0));
     let (y0, y1) = padded_range(chart.series.iter().flat_map(|s| s.points.iter().map(|p| p.1)));
     let root = SVGBackend::with_string(out, size).into_drawing_area();
     root.fill(&WHITE)?;
-    let mut plot = ChartBuilder::on(&root)
-        .caption(&chart.title, ("sans-serif", 16))
-        .margin(8)
-        .x_label_area_size(38)
-        .y_label_area_size(64)
-        .build_cartesian_2d(x0..x1, y0..y1)?;
+    let mut builder = ChartBuilder::on(&root);
+    builder.caption(&chart.title, ("sans-serif", 16)).margin(8).x_label_area_size(38).y_label_area_size(64);
+    if chart.log_x {
+        let (x0, x1) = log_range(xs());
+        let unit = |x: f64| (x / x0).log10() / (x1 / x0).log10();
+        let corner = legend_corner(chart, &|x, y| (unit(x), (y - y0) / (y1 - y0)));
+        draw_on(builder.build_cartesian_2d((x0..x1).log_scale(), y0..y1)?, chart, 0.0, y1 - y0, corner)?;
+    } else {
+        let (x0, x1) = padded_range(xs());
+        let corner = legend_corner(chart, &|x, y| ((x - x0) / (x1 - x0), (y - y0) / (y1 - y0)));
+        draw_on(builder.build_cartesian_2d(x0..x1, y0..y1)?, chart, x1 - x0, y1 - y0, corner)?;
+    }
+    root.present()?;
+    Ok(())
+}
+
+/// The corner of the plot for the legend: the one of upper right, upper left, lower left and
+/// lower right (preferred in that order) whose box (the outer 40 % of the width, 30 % of the
+/// height) holds the fewest points; `unit` maps a point to [0, 1]² of the plot area.
+fn legend_corner(chart: &LineChart, unit: &dyn Fn(f64, f64) -> (f64, f64)) -> SeriesLabelPosition {
+    let points: Vec<(f64, f64)> = chart
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter())
+        .filter(|(x, y)| x.is_finite() && y.is_finite() && (!chart.log_x || *x > 0.0))
+        .map(|(x, y)| unit(*x, *y))
+        .collect();
+    let corners = [
+        (SeriesLabelPosition::UpperRight, true, true),
+        (SeriesLabelPosition::UpperLeft, false, true),
+        (SeriesLabelPosition::LowerLeft, false, false),
+        (SeriesLabelPosition::LowerRight, true, false),
+    ];
+    let count = |right: bool, upper: bool| {
+        points.iter().filter(|(u, v)| (if right { *u > 0.6 } else { *u < 0.4 }) && (if upper { *v > 0.7 } else { *v < 0.3 })).count()
+    };
+    let mut best = (usize::MAX, SeriesLabelPosition::UpperRight);
+    for (position, right, upper) in corners {
+        let n = count(right, upper);
+        if n < best.0 {
+            best = (n, position);
+        }
+    }
+    best.1
+}
+
+/// The axes, series and legend (at `corner`) of [`draw`] on a linear or logarithmic x axis;
+/// `x_span` and `y_span` are the axes' extents (a tick within 1e-9 of them from 0 is written
+/// 0; no snapping for a span of 0).
+fn draw_on<'a, X>(
+    mut plot: ChartContext<'a, SVGBackend<'a>, Cartesian2d<X, RangedCoordf64>>,
+    chart: &LineChart,
+    x_span: f64,
+    y_span: f64,
+    corner: SeriesLabelPosition,
+) -> std::result::Result<(), Box<dyn std::error::Error>>
+where
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
     // a tick within rounding of zero is zero (not -2.02e-28 on a symmetric axis)
     let snap = |v: f64, span: f64| if v.abs() < 1e-9 * span { 0.0 } else { v };
-    let (x_span, y_span) = (x1 - x0, y1 - y0);
     plot.configure_mesh()
         .x_desc(chart.x_label.as_str())
         .y_desc(chart.y_label.as_str())
@@ -129,31 +221,58 @@ fn draw(chart: &LineChart, size: (u32, u32), out: &mut String) -> std::result::R
         .draw()?;
     for s in &chart.series {
         let color = PALETTE[s.color % PALETTE.len()];
-        let style = color.stroke_width(2);
-        let points: Vec<(f64, f64)> =
-            s.points.iter().copied().filter(|(x, y)| x.is_finite() && y.is_finite()).collect();
-        if s.dashed {
-            // legend mark: two dashes
-            let legend = move |(x, y): (i32, i32)| {
-                EmptyElement::at((x, y))
-                    + PathElement::new(vec![(0, 0), (7, 0)], color.stroke_width(2))
-                    + PathElement::new(vec![(11, 0), (18, 0)], color.stroke_width(2))
-            };
-            plot.draw_series(DashedLineSeries::new(points, 6, 4, style))?.label(s.label.as_str()).legend(legend);
-        } else {
-            let legend = move |(x, y): (i32, i32)| PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2));
-            plot.draw_series(LineSeries::new(points, style))?.label(s.label.as_str()).legend(legend);
+        let line = color.stroke_width(2);
+        let points: Vec<(f64, f64)> = s
+            .points
+            .iter()
+            .copied()
+            .filter(|(x, y)| x.is_finite() && y.is_finite() && (!chart.log_x || *x > 0.0))
+            .collect();
+        let label = s.label.as_str();
+        match s.style {
+            Style::Solid => {
+                let legend = move |(x, y): (i32, i32)| PathElement::new(vec![(x, y), (x + 18, y)], line);
+                plot.draw_series(LineSeries::new(points, line))?.label(label).legend(legend);
+            }
+            Style::Dashed => {
+                // legend mark: two dashes
+                let legend = move |(x, y): (i32, i32)| {
+                    EmptyElement::at((x, y))
+                        + PathElement::new(vec![(0, 0), (7, 0)], line)
+                        + PathElement::new(vec![(11, 0), (18, 0)], line)
+                };
+                plot.draw_series(DashedLineSeries::new(points, 6, 4, line))?.label(label).legend(legend);
+            }
+            Style::LineAndDots => {
+                plot.draw_series(LineSeries::new(points.clone(), line))?;
+                let legend = move |(x, y): (i32, i32)| {
+                    EmptyElement::at((x, y))
+                        + PathElement::new(vec![(0, 0), (18, 0)], line)
+                        + Circle::new((9, 0), DOT_RADIUS, color.filled())
+                };
+                plot.draw_series(points.into_iter().map(|p| Circle::new(p, DOT_RADIUS, color.filled())))?
+                    .label(label)
+                    .legend(legend);
+            }
+            Style::Marker => {
+                let rim = BLACK.stroke_width(2);
+                let marker = move |p| EmptyElement::at(p) + Circle::new((0, 0), MARKER_RADIUS, color.filled())
+                    + Circle::new((0, 0), MARKER_RADIUS, rim);
+                let legend = move |(x, y): (i32, i32)| {
+                    EmptyElement::at((x + 9, y)) + Circle::new((0, 0), 5, color.filled()) + Circle::new((0, 0), 5, rim)
+                };
+                plot.draw_series(points.into_iter().map(marker))?.label(label).legend(legend);
+            }
         }
     }
     if chart.series.iter().any(|s| !s.label.is_empty()) {
         plot.configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
+            .position(corner)
             .background_style(WHITE.mix(0.8))
             .border_style(RGBColor(160, 160, 160))
             .label_font(("sans-serif", 12))
             .draw()?;
     }
-    root.present()?;
     Ok(())
 }
 
@@ -166,7 +285,13 @@ mod tests {
             title: "x < y & \"z\"".into(),
             x_label: "q (rad)".into(),
             y_label: "i (kg·m²)".into(),
-            series: vec![Series { label: "first".into(), points, color: 1, dashed }],
+            series: vec![Series {
+                label: "first".into(),
+                points,
+                color: 1,
+                style: if dashed { Style::Dashed } else { Style::Solid },
+            }],
+            log_x: false,
         }
     }
 

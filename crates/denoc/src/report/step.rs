@@ -52,6 +52,10 @@ pub struct StepSpread {
     /// `responses[j][c][k]`: stepped joint j's own displacement q_j(t_k) − q_c,j after its
     /// step from configuration c (rad, m).
     pub responses: Vec<Vec<Vec<f64>>>,
+    /// `coupled[j][c]`: the largest displacement of the OTHER joints, max over t and i ≠ j of
+    /// |q_i(t) − q_c,i|, after joint j's step from configuration c (rad, m) — 0 for an arm
+    /// whose joints do not move each other.
+    pub coupled: Vec<Vec<f64>>,
     /// `per_joint[j]`: the spread of the responses to a step of joint j,
     /// max over t, over every joint i and over pairs of configurations of
     /// |(q_i − q_c,i)(t) − (q_i − q_c',i)(t)| (rad, m) — 0 for a configuration-invariant arm.
@@ -127,7 +131,7 @@ pub fn step_spread(robot: &Robot, gains: &PdGains, configurations: &[Vec<f64>], 
         Box::new(Pd::new(gains.clone(), n)?)
     };
     let mut time = Vec::new();
-    let (mut responses, mut per_joint) = (Vec::with_capacity(n), Vec::with_capacity(n));
+    let (mut responses, mut coupled, mut per_joint) = (Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n));
     for j in 0..n {
         let step = match robot.joints()[j].kind {
             JointKind::Revolute => test.step_revolute,
@@ -158,9 +162,13 @@ pub fn step_spread(robot: &Robot, gains: &PdGains, configurations: &[Vec<f64>], 
             })
             .fold(0.0, f64::max);
         per_joint.push(spread);
+        let others = |d: &Vec<f64>| {
+            d.iter().enumerate().filter(|(s, _)| s % n != j).fold(0.0_f64, |m, (_, x)| m.max(x.abs()))
+        };
+        coupled.push(displacements.iter().map(others).collect());
         responses.push(displacements.iter().map(|d| d.iter().skip(j).step_by(n).copied().collect()).collect());
     }
-    Ok(StepSpread { configurations: configurations.to_vec(), time, responses, per_joint })
+    Ok(StepSpread { configurations: configurations.to_vec(), time, responses, coupled, per_joint })
 }
 
 #[cfg(test)]
@@ -195,6 +203,10 @@ mod tests {
         assert_eq!(same.responses.len(), 3);
         assert_eq!(same.responses[0].len(), 10);
         assert_eq!(same.responses[0][0].len(), same.time.len());
+        // joint 1 of the constant-GIM arm is decoupled (i21 = i31 = 0): its step moves no other
+        // joint; joint 3's step moves joint 2 through i32 on both arms
+        assert!(same.coupled[0].iter().all(|x| *x < 1e-12), "{:?}", same.coupled[0]);
+        assert!(same.coupled[2].iter().all(|x| *x > 1e-4) && differs.coupled[2].iter().all(|x| *x > 1e-4));
     }
 
     #[test]

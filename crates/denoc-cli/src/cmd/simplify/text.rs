@@ -3,14 +3,15 @@
 use super::options_text;
 use crate::format::{num, triple, Align, Table};
 use denoc::design::simplify::MAX_VARIATION;
-use denoc::design::{Alternative, GimTarget, Reason, Redesign, SimplifyReport, Udu};
+use denoc::design::{bom_rows, Alternative, GimTarget, Reason, Redesign, SimplifyReport, Udu, BOM_COLUMNS};
+use denoc::text::NumberStyle;
 use denoc::spatial::Sym3;
 use denoc::Robot;
 use std::path::Path;
 
-/// Coordinates with rounding noise (below 1e-12 m) shown as 0.
+/// Coordinates with rounding noise (below [`denoc::text::NOISE`] × 1 m) shown as 0.
 fn chop(v: [f64; 3]) -> [f64; 3] {
-    v.map(|x| if x.abs() < 1e-12 { 0.0 } else { x })
+    v.map(|x| denoc::text::chop(x, 1.0))
 }
 
 /// The name of 0-based joint `j` (its number if the arm has no such joint).
@@ -192,33 +193,18 @@ fn envelope_text(d: &Redesign) -> String {
     s
 }
 
-/// The bill of materials: one row per part.
+/// The bill of materials: one row per part ([`denoc::design::bom_rows`]).
 fn bom_text(d: &Redesign) -> String {
-    let parts: Vec<_> = d.parts().collect();
+    let parts: Vec<_> = d.parts().cloned().collect();
     if parts.is_empty() {
         return "\nparts: none (no material added)\n".to_string();
     }
-    let mut t = Table::new(&[
-        ("part", Align::Right),
-        ("link", Align::Right),
-        ("material", Align::Left),
-        ("shape", Align::Left),
-        ("size (mm)", Align::Left),
-        ("mass (kg)", Align::Right),
-        ("centre (m)", Align::Left),
-        ("axis", Align::Left),
-    ]);
-    for (i, p) in parts.iter().enumerate() {
-        t.row(vec![
-            (i + 1).to_string(),
-            (p.link + 1).to_string(),
-            p.material.to_string(),
-            p.shape().to_string(),
-            p.dimensions_mm(),
-            format!("{:.4}", p.mass),
-            triple(chop(p.position.to_array())),
-            format!("({:.3}, {:.3}, {:.3})", p.axis.x, p.axis.y, p.axis.z),
-        ]);
+    // numbers right-aligned, words and tuples left
+    let align = |c: &str| if matches!(c, "part" | "link" | "mass (kg)") { Align::Right } else { Align::Left };
+    let columns: Vec<(&str, Align)> = BOM_COLUMNS.iter().map(|c| (*c, align(c))).collect();
+    let mut t = Table::new(&columns);
+    for row in bom_rows(&parts, NumberStyle::TERMINAL) {
+        t.row(row.to_vec());
     }
     format!("\nparts ({} in all, {} kg):\n{}", parts.len(), num(parts.iter().map(|p| p.mass).sum()), t.render())
 }

@@ -81,7 +81,8 @@ pub fn pareto(robot: &Robot, request: &SimplifyRequest) -> Result<Pareto> {
         return Err(Error::Conflict {
             what: "pareto".into(),
             reason: format!(
-                "the trade-off is between a constant GIM and added material; the {} target",
+                "the trade-off between a constant GIM and added material is drawn for constant-GIM targets \
+                 (constant, constant,balanced), not for the {} target",
                 request.target
             ),
         });

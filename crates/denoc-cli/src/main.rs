@@ -46,9 +46,9 @@ const MODEL_HELP: &str = "Model: a .urdf or .toml file, or the name of a bundled
                   Units are SI, angles in radians; joints are numbered from 1 (base) in the output.\n\
                   Exit codes: 0 success, 1 `check` found an error (or a warning, with --deny-warnings) or \
                   `simplify` found the target infeasible, 2 bad input or usage.\n\
-                  --out FILE (convert, simplify, simulate, report) replaces a regular file atomically, keeping its \
-                  permissions, follows symbolic links, streams to a character device or FIFO (/dev/stdout, \
-                  /dev/null) and refuses a directory or a block device.",
+                  --out FILE (convert, simplify, simulate, report; also simplify's --bom and --report) replaces \
+                  a regular file atomically, keeping its permissions, follows symbolic links, streams to a \
+                  character device or FIFO (/dev/stdout, /dev/null) and refuses a directory or a block device.",
     after_help = bundled_help()
 )]
 struct Cli {
@@ -201,10 +201,12 @@ enum Command {
                       the constant GIM and its U D U^T factors. An impossible target is explained (parallel \
                       axes, links forced degenerate, unbalanceable prismatic joints) with verified alternatives \
                       (a coordinate change, a lumped payload, the nearest realizable design). --out writes the \
-                      new model (.toml or .urdf, atomically).\n\n\
+                      new model (.toml or .urdf, atomically), --report an HTML report on the design (the parts, \
+                      the price, the trade-off curve, each arm under PD tuned to its own GIM).\n\n\
                       Exit status: 0 when the target is met, 1 when it is infeasible, 2 on bad input. \
                       See docs/design.md.",
         after_help = "Examples:\n  denoc simplify saha2006-fig3 --target constant --out fig3-simple.toml\n  \
+                      denoc simplify saha2006-fig3 --target constant --report fig3.html\n  \
                       denoc simplify puma560 --target constant --lump 4-6\n  \
                       denoc simplify saha2006-fig3 --target constant,balanced --link 1:fixed"
     )]

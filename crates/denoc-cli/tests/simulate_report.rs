@@ -20,9 +20,13 @@ fn constant_fig3() -> PathBuf {
 /// ulp; metrics recomputed from the file agree to this relative tolerance.
 const READ_BACK_RTOL: f64 = 1e-12;
 
-/// The plot titles of `report saha2006-fig3 --compare <constant arm>`: five GIM sweeps
-/// (i33 depends on no joint), three joints under each controller, one step chart per arm.
-const EXPECTED_TITLES: [&str; 13] = [
+/// The plot titles of `report saha2006-fig3 --compare <constant arm>`: in the summary, the
+/// own-gain step responses of the joint whose responses differ most on the original (joint 1:
+/// its inertia changes most), one chart per arm; five GIM sweeps (i33 depends on no joint),
+/// three joints under each controller, one step chart per arm.
+const EXPECTED_TITLES: [&str; 15] = [
+    "Step responses of joint 1 under its own gains: saha2006-fig3",
+    "Step responses of joint 1 under its own gains: saha2006-fig3-constant",
     "GIM element i11 along each joint",
     "GIM element i21 along each joint",
     "GIM element i22 along each joint",
@@ -258,7 +262,7 @@ fn write_report(dir: &Path) -> PathBuf {
     let html = dir.join("report.html");
     let run =
         denoc(["report", "saha2006-fig3", "--compare", arg(&constant_fig3()), "--out", arg(&html)]).expect_code(0);
-    assert!(run.stdout.contains("(13 plots,"), "{}", run.stdout);
+    assert!(run.stdout.contains("(15 plots,"), "{}", run.stdout);
     html
 }
 

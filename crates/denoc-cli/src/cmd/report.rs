@@ -58,11 +58,17 @@ impl ReportArgs {
     }
 }
 
-fn check_extension(path: &Path) -> anyhow::Result<()> {
+/// Refuse an HTML output `path` (given by `flag`) without an .html or .htm extension.
+pub(crate) fn check_html(path: &Path, flag: &str) -> anyhow::Result<()> {
     match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
         Some("html" | "htm") => Ok(()),
-        _ => bail!("{}: --out must end in .html or .htm", path.display()),
+        _ => bail!("{}: {flag} must end in .html or .htm", path.display()),
     }
+}
+
+/// What a rendered page holds, as the commands say it: `N plots, K KiB`.
+pub(crate) fn page_size(html: &str) -> String {
+    format!("{} plots, {} KiB", html.matches("<svg").count(), html.len().div_ceil(1024))
 }
 
 /// A library error in the words of this command: the bandwidth settings named by their flags.
@@ -87,7 +93,7 @@ fn in_flags(mut e: Error) -> anyhow::Error {
 /// # Errors
 /// A bad `--out`, arms that cannot be compared, a failed simulation, an I/O error.
 pub fn run(first: &Robot, other: Option<&Robot>, args: &ReportArgs) -> anyhow::Result<()> {
-    check_extension(&args.out)?;
+    check_html(&args.out, "--out")?;
     let options = ReportOptions {
         bandwidth: Bandwidth { omega: args.omega, zeta: args.zeta },
         controller: match args.controller {
@@ -99,11 +105,6 @@ pub fn run(first: &Robot, other: Option<&Robot>, args: &ReportArgs) -> anyhow::R
     };
     let html = render(first, other, &options).map_err(in_flags)?;
     denoc::file::write_atomic(&args.out, html.as_bytes())?;
-    println!(
-        "wrote {} ({} plots, {} KiB)",
-        args.out.display(),
-        html.matches("<svg").count(),
-        html.len().div_ceil(1024)
-    );
+    println!("wrote {} ({})", args.out.display(), page_size(&html));
     Ok(())
 }

@@ -5,7 +5,8 @@ use super::parts::{Part, Solid};
 use crate::text::{chop, column_scale, significant, NumberStyle};
 
 /// The column titles of [`bom_rows`].
-pub const BOM_COLUMNS: [&str; 8] = ["part", "link", "material", "shape", "size (mm)", "mass (kg)", "centre (m)", "axis"];
+pub const BOM_COLUMNS: [&str; 8] =
+    ["part", "link", "material", "shape", "size (mm)", "mass (kg)", "centre (m)", "axis"];
 
 /// The bill of materials for people: one row per part under [`BOM_COLUMNS`] — its number and
 /// link (from 1), material, shape, [`Part::dimensions_mm`], mass (kg, 4 decimals), centre

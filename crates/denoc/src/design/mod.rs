@@ -41,9 +41,9 @@ pub mod simplify;
 pub mod solver;
 
 use crate::model::{spatial_inertia_of, standard_parameters_of};
+pub use bom::{bom_csv, bom_rows, BOM_COLUMNS};
 pub use counter_mass::{realize, CounterMasses, PointMass, ThinBar};
 pub use envelope::{arm_length_scale, Ellipsoid, Envelope, DEFAULT_ENVELOPE_RADIUS};
-pub use bom::{bom_csv, bom_rows, BOM_COLUMNS};
 pub use parts::{build_parts, spread_floor, Material, Part, PartShape, Solid, Unbuildable};
 pub use price::{price, BeforeAfter, JointFigures, Price, PriceOptions, Range};
 pub use pseudo_inertia::{project_psd, symmetric_eigen, PseudoInertia};

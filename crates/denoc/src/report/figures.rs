@@ -3,8 +3,8 @@
 
 use super::design::DesignSection;
 use super::plots::{LineChart, Series, Style};
-use crate::design::simplify::Pareto;
 use super::ReportData;
+use crate::design::simplify::Pareto;
 use crate::spatial::JointKind;
 use crate::Robot;
 
@@ -207,7 +207,11 @@ pub fn own_gain_charts(data: &ReportData<'_>) -> Vec<LineChart> {
                 .iter()
                 .enumerate()
                 .map(|(c, response)| Series {
-                    label: if c == 0 { format!("{} configurations", arm.steps.configurations.len()) } else { String::new() },
+                    label: if c == 0 {
+                        format!("{} configurations", arm.steps.configurations.len())
+                    } else {
+                        String::new()
+                    },
                     points: time.iter().zip(response).map(|(t, x)| (*t, x / step)).collect(),
                     color: c,
                     style: Style::Solid,
@@ -286,10 +290,7 @@ pub fn trade_off_chart(design: &DesignSection, curve: &Pareto) -> LineChart {
     });
     LineChart {
         title: TRADE_OFF_TITLE.into(),
-        x_label: format!(
-            "GIM variation accepted (relative{})",
-            if log { "; log scale" } else { "" }
-        ),
+        x_label: format!("GIM variation accepted (relative{})", if log { "; log scale" } else { "" }),
         y_label: "added mass (kg)".into(),
         series,
         log_x: log,

@@ -100,9 +100,10 @@ fn models(out: &mut String, data: &ReportData<'_>) {
     let rows: Vec<(bool, Vec<String>)> = changes
         .iter()
         .map(|c| {
-            let (com, inertia) = (|k: usize| triple(&clean(&c.com[k], com_scale)), |k: usize| {
-                triple(&clean(&c.inertia[k], inertia_scale))
-            });
+            let (com, inertia) = (
+                |k: usize| triple(&clean(&c.com[k], com_scale)),
+                |k: usize| triple(&clean(&c.inertia[k], inertia_scale)),
+            );
             let name = format!("{} {}", c.link + 1, xml_escape(&c.name));
             // a link that did not change (within CHANGE_RTOL) shows its values once, no arrow
             let row = if c.changed() {

@@ -35,10 +35,10 @@ mod summary;
 pub use compare::{
     check_comparable, compare_tracking, link_changes, ArmRuns, LinkChange, TrackingComparison, CHANGE_RTOL,
 };
+pub use design::{trade_off, DesignSection};
 pub use gim_sweep::{
     joint_range, sample_configurations, sampled_ranges, sweep_gim, ElementRange, ElementSweep, SweepLine,
 };
-pub use design::{trade_off, DesignSection};
 pub use own_gains::{designed_step, own_gain_steps, OwnGainArm, OwnGains, StepFigures, SAME_RESPONSE_RTOL};
 pub use step::{step_spread, StepSpread, StepTest};
 

@@ -146,7 +146,10 @@ pub struct FigureRange {
 
 /// Least and largest of optional values: `None` at the end that an unsettled (or never
 /// rising) response holds, so that a missing value counts as the extreme.
-fn optional_range(values: impl Iterator<Item = Option<f64>> + Clone, none_is_large: bool) -> (Option<f64>, Option<f64>) {
+fn optional_range(
+    values: impl Iterator<Item = Option<f64>> + Clone,
+    none_is_large: bool,
+) -> (Option<f64>, Option<f64>) {
     let any_none = values.clone().any(|v| v.is_none());
     let (lo, hi) = values.flatten().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
     let (lo, hi) = (lo.is_finite().then_some(lo), hi.is_finite().then_some(hi));

@@ -154,11 +154,11 @@ fn draw(chart: &LineChart, size: (u32, u32), out: &mut String) -> std::result::R
     if chart.log_x {
         let (x0, x1) = log_range(xs());
         let unit = |x: f64| (x / x0).log10() / (x1 / x0).log10();
-        let corner = legend_corner(chart, &|x, y| (unit(x), (y - y0) / (y1 - y0)));
+        let corner = legend_corner(chart, size, &|x, y| (unit(x), (y - y0) / (y1 - y0)));
         draw_on(builder.build_cartesian_2d((x0..x1).log_scale(), y0..y1)?, chart, 0.0, y1 - y0, corner)?;
     } else {
         let (x0, x1) = padded_range(xs());
-        let corner = legend_corner(chart, &|x, y| ((x - x0) / (x1 - x0), (y - y0) / (y1 - y0)));
+        let corner = legend_corner(chart, size, &|x, y| ((x - x0) / (x1 - x0), (y - y0) / (y1 - y0)));
         draw_on(builder.build_cartesian_2d(x0..x1, y0..y1)?, chart, x1 - x0, y1 - y0, corner)?;
     }
     root.present()?;
@@ -166,28 +166,45 @@ fn draw(chart: &LineChart, size: (u32, u32), out: &mut String) -> std::result::R
 }
 
 /// The corner of the plot for the legend: the one of upper right, upper left, lower left and
-/// lower right (preferred in that order) whose box (the outer 40 % of the width, 30 % of the
-/// height) holds the fewest points; `unit` maps a point to [0, 1]² of the plot area.
-fn legend_corner(chart: &LineChart, unit: &dyn Fn(f64, f64) -> (f64, f64)) -> SeriesLabelPosition {
-    let points: Vec<(f64, f64)> = chart
-        .series
-        .iter()
-        .flat_map(|s| s.points.iter())
-        .filter(|(x, y)| x.is_finite() && y.is_finite() && (!chart.log_x || *x > 0.0))
-        .map(|(x, y)| unit(*x, *y))
-        .collect();
+/// lower right (preferred in that order) whose legend box — its size estimated from the
+/// labelled series and their longest label, as a fraction of a plot area of `size` pixels —
+/// the series cross least (each segment sampled at 16 points); `unit` maps a point to
+/// [0, 1]² of the plot area.
+fn legend_corner(chart: &LineChart, size: (u32, u32), unit: &dyn Fn(f64, f64) -> (f64, f64)) -> SeriesLabelPosition {
+    const SAMPLES: usize = 16;
+    let labelled: Vec<&Series> = chart.series.iter().filter(|s| !s.label.is_empty()).collect();
+    let (width, height) = ((size.0 as f64 - 88.0).max(1.0), (size.1 as f64 - 84.0).max(1.0));
+    let longest = labelled.iter().map(|s| s.label.chars().count()).max().unwrap_or(0) as f64;
+    let (w, h) = (((longest * 6.5 + 44.0) / width).min(0.9), ((labelled.len() as f64 * 17.0 + 12.0) / height).min(0.9));
+    let mut points = Vec::new();
+    for s in &chart.series {
+        let shown: Vec<(f64, f64)> = s
+            .points
+            .iter()
+            .filter(|(x, y)| x.is_finite() && y.is_finite() && (!chart.log_x || *x > 0.0))
+            .map(|(x, y)| unit(*x, *y))
+            .collect();
+        points.extend(shown.first().copied());
+        for pair in shown.windows(2) {
+            let ((u0, v0), (u1, v1)) = (pair[0], pair[1]);
+            points.extend((1..=SAMPLES).map(|k| {
+                let f = k as f64 / SAMPLES as f64;
+                (u0 + f * (u1 - u0), v0 + f * (v1 - v0))
+            }));
+        }
+    }
     let corners = [
         (SeriesLabelPosition::UpperRight, true, true),
         (SeriesLabelPosition::UpperLeft, false, true),
         (SeriesLabelPosition::LowerLeft, false, false),
         (SeriesLabelPosition::LowerRight, true, false),
     ];
-    let count = |right: bool, upper: bool| {
-        points.iter().filter(|(u, v)| (if right { *u > 0.6 } else { *u < 0.4 }) && (if upper { *v > 0.7 } else { *v < 0.3 })).count()
+    let inside = |(u, v): (f64, f64), right: bool, upper: bool| {
+        (if right { u > 1.0 - w } else { u < w }) && (if upper { v > 1.0 - h } else { v < h })
     };
     let mut best = (usize::MAX, SeriesLabelPosition::UpperRight);
     for (position, right, upper) in corners {
-        let n = count(right, upper);
+        let n = points.iter().filter(|p| inside(**p, right, upper)).count();
         if n < best.0 {
             best = (n, position);
         }
@@ -232,7 +249,10 @@ where
         match s.style {
             Style::Solid => {
                 let legend = move |(x, y): (i32, i32)| PathElement::new(vec![(x, y), (x + 18, y)], line);
-                plot.draw_series(LineSeries::new(points, line))?.label(label).legend(legend);
+                let drawn = plot.draw_series(LineSeries::new(points, line))?;
+                if !label.is_empty() {
+                    drawn.label(label).legend(legend);
+                }
             }
             Style::Dashed => {
                 // legend mark: two dashes
@@ -241,7 +261,10 @@ where
                         + PathElement::new(vec![(0, 0), (7, 0)], line)
                         + PathElement::new(vec![(11, 0), (18, 0)], line)
                 };
-                plot.draw_series(DashedLineSeries::new(points, 6, 4, line))?.label(label).legend(legend);
+                let drawn = plot.draw_series(DashedLineSeries::new(points, 6, 4, line))?;
+                if !label.is_empty() {
+                    drawn.label(label).legend(legend);
+                }
             }
             Style::LineAndDots => {
                 plot.draw_series(LineSeries::new(points.clone(), line))?;
@@ -250,18 +273,25 @@ where
                         + PathElement::new(vec![(0, 0), (18, 0)], line)
                         + Circle::new((9, 0), DOT_RADIUS, color.filled())
                 };
-                plot.draw_series(points.into_iter().map(|p| Circle::new(p, DOT_RADIUS, color.filled())))?
-                    .label(label)
-                    .legend(legend);
+                let drawn = plot.draw_series(points.into_iter().map(|p| Circle::new(p, DOT_RADIUS, color.filled())))?;
+                if !label.is_empty() {
+                    drawn.label(label).legend(legend);
+                }
             }
             Style::Marker => {
                 let rim = BLACK.stroke_width(2);
-                let marker = move |p| EmptyElement::at(p) + Circle::new((0, 0), MARKER_RADIUS, color.filled())
-                    + Circle::new((0, 0), MARKER_RADIUS, rim);
+                let marker = move |p| {
+                    EmptyElement::at(p)
+                        + Circle::new((0, 0), MARKER_RADIUS, color.filled())
+                        + Circle::new((0, 0), MARKER_RADIUS, rim)
+                };
                 let legend = move |(x, y): (i32, i32)| {
                     EmptyElement::at((x + 9, y)) + Circle::new((0, 0), 5, color.filled()) + Circle::new((0, 0), 5, rim)
                 };
-                plot.draw_series(points.into_iter().map(marker))?.label(label).legend(legend);
+                let drawn = plot.draw_series(points.into_iter().map(marker))?;
+                if !label.is_empty() {
+                    drawn.label(label).legend(legend);
+                }
             }
         }
     }
@@ -321,6 +351,40 @@ mod tests {
         assert_eq!(text.matches("<svg").count(), 1);
         assert!(text.trim_end().ends_with("</svg>"));
         assert!(!text.contains("NaN"));
+    }
+
+    #[test]
+    fn dots_and_a_marker_are_drawn_on_a_log_axis_and_unlabelled_lines_stay_out_of_the_legend() {
+        let curve: Vec<(f64, f64)> = [1.0, 0.1, 0.01, 0.001].iter().map(|t: &f64| (*t, -t.log10())).collect();
+        let chart = LineChart {
+            title: "trade-off".into(),
+            x_label: "tolerance".into(),
+            y_label: "mass".into(),
+            series: vec![
+                Series { label: "curve".into(), points: curve, color: 0, style: Style::LineAndDots },
+                Series { label: String::new(), points: vec![(0.0, 1.0), (-1.0, 2.0)], color: 2, style: Style::Solid },
+                Series { label: "chosen".into(), points: vec![(0.01, 2.0)], color: 1, style: Style::Marker },
+            ],
+            log_x: true,
+        };
+        let text = svg(&chart, CHART_SIZE).unwrap();
+        // 4 dots and their legend mark; the marker and its legend mark, each a filled disc and a rim
+        assert_eq!(text.matches(&format!("r=\"{DOT_RADIUS}\"")).count(), 5, "{text}");
+        assert_eq!(text.matches(&format!("r=\"{MARKER_RADIUS}\"")).count(), 2, "{text}");
+        assert!(text.contains("#D55E00"));
+        let texts: Vec<&str> = text
+            .split("<text")
+            .skip(1)
+            .map(|t| t.split_once('>').and_then(|(_, rest)| rest.split_once("</text>")).map_or("", |(c, _)| c.trim()))
+            .collect();
+        // a log axis from below 0.001 to above 1: decade ticks
+        assert!(texts.contains(&"0.001") && texts.contains(&"0.1"), "{texts:?}");
+        // the legend holds the labelled series only: no empty text
+        assert!(texts.contains(&"curve") && texts.contains(&"chosen"), "{texts:?}");
+        assert!(texts.iter().all(|t| !t.is_empty()), "{texts:?}");
+        // the legend goes where the series leave room: the curve rises to the upper left
+        let corner = legend_corner(&chart, CHART_SIZE, &|x, y| (((x / 1e-3).log10() / 3.0), y / 3.0));
+        assert!(matches!(corner, SeriesLabelPosition::UpperRight | SeriesLabelPosition::LowerLeft));
     }
 
     #[test]

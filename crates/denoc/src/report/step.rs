@@ -131,7 +131,8 @@ pub fn step_spread(robot: &Robot, gains: &PdGains, configurations: &[Vec<f64>], 
         Box::new(Pd::new(gains.clone(), n)?)
     };
     let mut time = Vec::new();
-    let (mut responses, mut coupled, mut per_joint) = (Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n));
+    let (mut responses, mut coupled, mut per_joint) =
+        (Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n));
     for j in 0..n {
         let step = match robot.joints()[j].kind {
             JointKind::Revolute => test.step_revolute,
@@ -162,9 +163,8 @@ pub fn step_spread(robot: &Robot, gains: &PdGains, configurations: &[Vec<f64>], 
             })
             .fold(0.0, f64::max);
         per_joint.push(spread);
-        let others = |d: &Vec<f64>| {
-            d.iter().enumerate().filter(|(s, _)| s % n != j).fold(0.0_f64, |m, (_, x)| m.max(x.abs()))
-        };
+        let others =
+            |d: &Vec<f64>| d.iter().enumerate().filter(|(s, _)| s % n != j).fold(0.0_f64, |m, (_, x)| m.max(x.abs()));
         coupled.push(displacements.iter().map(others).collect());
         responses.push(displacements.iter().map(|d| d.iter().skip(j).step_by(n).copied().collect()).collect());
     }

@@ -134,19 +134,24 @@ fn design(out: &mut String, data: &ReportData<'_>) -> Result<()> {
     match &d.curve {
         Ok(curve) => {
             let infeasible = curve.points.iter().filter(|p| !p.feasible).count();
+            let ratio = num(figures::LOG_AXIS_RATIO);
+            let axis = if figures::trade_off_log_axis(curve) {
+                format!("The x axis is logarithmic: the tolerances span a factor of {ratio} or more.")
+            } else {
+                format!("The x axis is linear: the tolerances span less than a factor of {ratio}.")
+            };
             let _ = writeln!(
                 out,
                 "<p class=\"note\">The least added mass for each GIM variation accepted, from the original's own \
-                 variation {} (0 kg) down to a thousandth of it, and for exact constancy (the dashed level; a variation \
-                 of 0 has no place on the {} axis, so an exact design is marked at the level's left end){}. The \
-                 marked point is this design.</p>",
+                 variation {} (0 kg) down to a thousandth of it{}, and for exact constancy: the dashed level (a \
+                 variation of 0 has no place on the axis, so an exact design is marked at the level's left end). The \
+                 large marked point is this design. {axis}</p>",
                 num(curve.original_variation),
-                if figures::trade_off_log_axis(curve) {
-                    "logarithmic x axis, used because the tolerances span more than two decades"
+                if infeasible > 0 {
+                    format!(" ({infeasible} tolerance(s) infeasible, not drawn)")
                 } else {
-                    "linear x axis, used because the tolerances span less than two decades"
+                    String::new()
                 },
-                if infeasible > 0 { format!("; {infeasible} tolerance(s) infeasible, not drawn") } else { String::new() },
             );
             let chart = figures::trade_off_chart(d, curve);
             let _ = writeln!(out, "<div class=\"figs\"><figure>{}</figure></div>", svg(&chart, CHART_SIZE)?);
@@ -219,7 +224,10 @@ fn verdict(arm: &OwnGainArm, own: &OwnGains, configurations: usize) -> String {
             num(largest)
         );
         if off.is_empty() {
-            s += &format!(", and it is the designed one on every joint (to within {})", num(deviation.iter().copied().fold(0.0, f64::max)));
+            s += &format!(
+                ", and it is the designed one on every joint (to within {})",
+                num(deviation.iter().copied().fold(0.0, f64::max))
+            );
         } else {
             if !designed.is_empty() {
                 s += &format!("; the designed one on {}", joints(&designed));
@@ -241,7 +249,11 @@ fn verdict(arm: &OwnGainArm, own: &OwnGains, configurations: usize) -> String {
                 "; not the designed one on {} ({}){}",
                 joints(&off),
                 details.join("; "),
-                if coupled { ": the joints move each other through the off-diagonal GIM entries, which per-joint gains do not see" } else { "" }
+                if coupled {
+                    ": the joints move each other through the off-diagonal GIM entries, which per-joint gains do not see"
+                } else {
+                    ""
+                }
             );
         }
         s + "."

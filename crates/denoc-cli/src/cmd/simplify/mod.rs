@@ -1,7 +1,8 @@
 //! `denoc simplify MODEL --target LIST [--joints LIST] [--lump RANGE [--lump-at Q]]
 //! [--link K:WHAT ...] [--com-box ...] [--com-ellipsoid ...] [--max-added-mass ...]
 //! [--weight K:W ...] [--counter-masses-only | --free] [--envelope K:... ...] [--envelope-radius F]
-//! [--material M] [--shape S] [--samples N] [--seed N] [--out FILE] [--bom FILE.csv] [--json]`.
+//! [--material M] [--shape S] [--samples N] [--seed N] [--out FILE] [--bom FILE.csv]
+//! [--report FILE.html] [--json]`.
 //!
 //! Joints and links are numbered from 1 on the command line and from 0 in the library.
 
@@ -12,6 +13,7 @@ use denoc::design::simplify::options::EnvelopeArg;
 use denoc::design::simplify::options::SimplifyOptions;
 use denoc::design::{simplify, Material, PartShape, SimplifyReport, SimplifyRequest, SimplifyTarget};
 use denoc::model::{toml_format, urdf};
+use denoc::report::{render_design, trade_off, DesignSection, ReportOptions};
 use denoc::{Error, Robot};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -128,6 +130,12 @@ pub struct SimplifyArgs {
     /// target is met
     #[arg(long, value_name = "FILE.csv")]
     bom: Option<PathBuf>,
+    /// Write the HTML report on the design here (.html or .htm, atomically) when the target is
+    /// met: the original arm against the redesign, with the part list, the price, the trade-off
+    /// curve of the same request with the design marked, and each arm under PD tuned to its
+    /// own GIM (docs/simulation.md)
+    #[arg(long, value_name = "FILE.html")]
+    report: Option<PathBuf>,
     /// Print one JSON object instead of tables
     #[arg(long)]
     json: bool,
@@ -192,6 +200,9 @@ fn request(robot: &Robot, args: &SimplifyArgs) -> anyhow::Result<SimplifyRequest
 /// (naming the flag, [`flagged`]), I/O errors.
 pub fn run(robot: &Robot, args: &SimplifyArgs) -> anyhow::Result<bool> {
     let urdf_out = args.out.as_deref().map(out_format).transpose()?;
+    if let Some(path) = &args.report {
+        super::report::check_html(path, "--report")?;
+    }
     let request = request(robot, args)?;
     let report = simplify(robot, &request).map_err(flagged)?;
     let mut written = None;
@@ -210,17 +221,38 @@ pub fn run(robot: &Robot, args: &SimplifyArgs) -> anyhow::Result<bool> {
     }
     let curve =
         if args.pareto { Some(denoc::design::simplify::pareto(robot, &request).map_err(flagged)?) } else { None };
+    // the report's page, rendered before anything is printed (its line comes last)
+    let page = match (args.report.as_deref(), report.design()) {
+        (Some(path), Some(d)) => {
+            // the curve of --pareto, or the same request's computed here (a refusal is a line on the page)
+            let curve = curve.clone().map(Ok).unwrap_or_else(|| trade_off(robot, &request));
+            let section = DesignSection::new(d, &request, curve);
+            Some((path, render_design(robot, &section, &ReportOptions::default())?))
+        }
+        _ => None,
+    };
+    if let Some((path, html)) = &page {
+        denoc::file::write_atomic(path, html.as_bytes())?;
+    }
     if args.json {
         let mut j = to_json(&report, written.as_deref())?;
         if let Some(curve) = &curve {
             j["pareto"] = serde_json::to_value(&curve.points)?;
             j["original_variation"] = curve.original_variation.into();
         }
+        j["report"] = page.as_ref().map(|(p, _)| p.display().to_string()).into();
         println!("{}", denoc::json::to_string(&j)?);
     } else {
         print!("{}", render(robot, &args.model, &report, written.as_deref(), args.out.as_deref()));
         if let Some(curve) = &curve {
             print!("{}", text::pareto_text(curve));
+        }
+        match (&page, args.report.as_deref()) {
+            (Some((path, html)), _) => {
+                println!("wrote the report {} ({})", path.display(), super::report::page_size(html))
+            }
+            (None, Some(_)) => println!("no report written (the target is not met)"),
+            (None, None) => {}
         }
     }
     Ok(report.is_feasible())

@@ -4,8 +4,8 @@ use super::options_text;
 use crate::format::{num, triple, Align, Table};
 use denoc::design::simplify::MAX_VARIATION;
 use denoc::design::{bom_rows, Alternative, GimTarget, Reason, Redesign, SimplifyReport, Udu, BOM_COLUMNS};
-use denoc::text::NumberStyle;
 use denoc::spatial::Sym3;
+use denoc::text::NumberStyle;
 use denoc::Robot;
 use std::path::Path;
 

@@ -210,7 +210,7 @@ enum Command {
                       denoc simplify puma560 --target constant --lump 4-6\n  \
                       denoc simplify saha2006-fig3 --target constant,balanced --link 1:fixed"
     )]
-    Simplify(cmd::simplify::SimplifyArgs),
+    Simplify(Box<cmd::simplify::SimplifyArgs>),
 }
 
 #[derive(Args)]

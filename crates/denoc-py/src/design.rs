@@ -8,6 +8,7 @@ use crate::errors::{self, IntoPy};
 use crate::robot::{self, Robot};
 use denoc::design::simplify::options::options_text;
 use denoc::design::{simplify as run_simplify, Alternative, AlternativeRequest, SimplifyReport};
+use denoc::report::{render_design, trade_off, DesignSection};
 use numpy::PyArray1;
 use numpy::PyArrayMethods;
 use pyo3::prelude::*;
@@ -401,6 +402,43 @@ impl Design {
         let curve = py.detach(|| denoc::design::simplify::pareto(&arm.robot, &self.request)).map_err(in_kwargs)?;
         let text = serde_json::to_string(&curve.points).map_err(|e| errors::option("pareto", "", &e.to_string()))?;
         py.import("json")?.getattr("loads")?.call1((text,))
+    }
+
+    /// The HTML report on the design (``denoc simplify --report``): the arm given against the
+    /// redesign, with the part list, the price, the trade-off curve of the same request with
+    /// this design marked (or the sentence saying why there is none), each arm under PD tuned to
+    /// its own GIM, and the rest of :func:`denoc.report` with ``compare=design.robot``.
+    /// ``controller``, ``omega`` and ``zeta`` as for :func:`denoc.report`.
+    ///
+    /// Returns the HTML text; with ``path``, also writes it there, whole or not at all. An
+    /// infeasible design has no report: :class:`denoc.ConflictError`.
+    #[pyo3(signature = (path = None, *, controller = "pd-gravity", omega = None, zeta = None))]
+    fn report(
+        &self,
+        py: Python<'_>,
+        path: Option<std::path::PathBuf>,
+        controller: &str,
+        omega: Option<f64>,
+        zeta: Option<f64>,
+    ) -> PyResult<String> {
+        let options = crate::report::report_options(controller, omega, zeta)?;
+        let Some(design) = self.report.design() else {
+            return Err(errors::to_py(denoc::Error::Conflict {
+                what: format!("the report on the {} design of '{}'", self.report.target, self.report.model),
+                reason: "the target is not met, so there is no design to report on".into(),
+            }));
+        };
+        let arm = self.input.bind(py).get();
+        let html = py
+            .detach(|| {
+                let section = DesignSection::new(design, &self.request, trade_off(&arm.robot, &self.request));
+                render_design(&arm.robot, &section, &options)
+            })
+            .map_err(crate::report::in_kwargs)?;
+        if let Some(path) = path {
+            robot::write_file(&path, html.as_bytes())?;
+        }
+        Ok(html)
     }
 
     /// Pickle support: keep the arm given and the keyword arguments, and run the (seeded)

@@ -10,7 +10,7 @@ use denoc::Error;
 use pyo3::prelude::*;
 
 /// The library's error in the words of the keyword arguments (``omega``, ``zeta``).
-fn in_kwargs(mut e: Error) -> PyErr {
+pub(crate) fn in_kwargs(mut e: Error) -> PyErr {
     if let Error::InvalidOption { what, .. } = &mut e {
         match what.as_str() {
             setting::OMEGA => *what = "omega".into(),
@@ -19,6 +19,23 @@ fn in_kwargs(mut e: Error) -> PyErr {
         }
     }
     errors::to_py(e)
+}
+
+/// The report's settings from the keyword arguments ``controller``, ``omega`` and ``zeta``
+/// (:func:`denoc.report` and ``Design.report``).
+pub(crate) fn report_options(controller: &str, omega: Option<f64>, zeta: Option<f64>) -> PyResult<ReportOptions> {
+    let controller = match controller {
+        "pd" => ControllerKind::Pd,
+        "pid" => ControllerKind::Pid,
+        "pd-gravity" | "pd_gravity" => ControllerKind::PdGravity,
+        other => return Err(errors::option("controller", other, "must be \"pd\", \"pid\" or \"pd-gravity\"")),
+    };
+    let default = Bandwidth::default();
+    Ok(ReportOptions {
+        bandwidth: Bandwidth { omega: omega.unwrap_or(default.omega), zeta: zeta.unwrap_or(default.zeta) },
+        controller,
+        ..ReportOptions::default()
+    })
 }
 
 /// The HTML report of ``robot`` (GIM sweeps, element ranges, step responses under a shared
@@ -44,18 +61,7 @@ pub fn report<'py>(
     omega: Option<f64>,
     zeta: Option<f64>,
 ) -> PyResult<String> {
-    let controller = match controller {
-        "pd" => ControllerKind::Pd,
-        "pid" => ControllerKind::Pid,
-        "pd-gravity" | "pd_gravity" => ControllerKind::PdGravity,
-        other => return Err(errors::option("controller", other, "must be \"pd\", \"pid\" or \"pd-gravity\"")),
-    };
-    let default = Bandwidth::default();
-    let options = ReportOptions {
-        bandwidth: Bandwidth { omega: omega.unwrap_or(default.omega), zeta: zeta.unwrap_or(default.zeta) },
-        controller,
-        ..ReportOptions::default()
-    };
+    let options = report_options(controller, omega, zeta)?;
     let first = robot_arg(py, "robot", robot)?;
     let other = compare.map(|c| robot_arg(py, "compare", c)).transpose()?;
     let (a, b) = (first.get(), other.as_ref().map(|o| o.get()));

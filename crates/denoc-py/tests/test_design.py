@@ -275,6 +275,17 @@ def test_report_writes_its_path(tmp_path):
     assert path.read_text(encoding="utf-8") == html and "<svg" in html
 
 
+def test_the_design_report_shows_its_parts_curve_and_each_arm_under_its_own_gains(constant, tmp_path):
+    path = tmp_path / "design.html"
+    html = constant.report(path, omega=10.0)
+    assert path.read_text(encoding="utf-8") == html
+    assert all(f"{p['mass']:.4f}" in html for p in constant.parts)
+    assert "<title>Added mass against the GIM variation accepted</title>" in html
+    assert "chosen design: exact" in html and "What the control gains" in html
+    with pytest.raises(denoc.ConflictError):
+        denoc.simplify("saha2006-fig3", target="decoupled", samples=10).report()
+
+
 def test_report_refuses_bad_paths_and_values():
     with pytest.raises(OSError) as e:
         denoc.report("planar-2r", path="/nonexistent/dir/r.html")

@@ -78,6 +78,8 @@ def html_report() -> int:
         path = os.path.join(tmp, "report.html")
         html: str = denoc.report(arm, compare=d.robot, path=path)
         assert os.path.getsize(path) == len(html.encode())
+        on_design: str = d.report(path, controller="pd")
+        assert "The design" in on_design
     return len(html)
 
 

@@ -1,17 +1,23 @@
 //! Reports: an arm, or an arm and a modified (e.g. simplified) version of it, as one
 //! self-contained HTML page with inline SVG plots — and the computations behind it.
 //!
-//! [`render`] writes the page: the models and what changed per link; how every GIM element
+//! [`render`] writes the page: for a comparison a summary first — the verdict on each arm, the
+//! price of going from the first to the second, and each arm under PD tuned to its OWN GIM
+//! ([`own_gain_steps`]); the models and what changed per link; how every GIM element
 //! varies over the joint space (sampled ranges, one-joint sweeps); the first arm's demo move
 //! tracked by every arm under the SAME independent-joint gains (from the first arm's mean GIM
 //! diagonal) and under computed torque, with tracking errors, peak torques and coupling
 //! shares side by side; and the step-response test ([`step_spread`]), which shows whether an
-//! arm answers a joint step the same way at every configuration.
+//! arm answers a joint step the same way at every configuration. [`render_design`] writes the
+//! same page on a redesign ([`DesignSection`]), whose summary also has the part list and the
+//! trade-off curve with the design marked.
 //!
 //! The pieces are public so that they can be used and tested on their own: the GIM sweeps
 //! ([`sweep_gim`], [`sampled_ranges`]), the comparisons ([`link_changes`],
-//! [`compare_tracking`]) and the charts ([`plots`]). The simulations are set up by names as
-//! `denoc simulate` does it ([`crate::simulate::Scenario`], [`crate::simulate::run`]).
+//! [`compare_tracking`], [`own_gain_steps`]) and the charts ([`plots`], [`figures`]). The
+//! simulations are set up by names as `denoc simulate` does it ([`crate::simulate::Scenario`],
+//! [`crate::simulate::run`]). Every table writes rounding noise (below [`crate::text::NOISE`]
+//! of its column's largest magnitude) as 0.
 //!
 //! Joints are 0-based in code and 1-based on the page.
 //!

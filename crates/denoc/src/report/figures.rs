@@ -208,7 +208,7 @@ pub fn own_gain_charts(data: &ReportData<'_>) -> Vec<LineChart> {
                 .enumerate()
                 .map(|(c, response)| Series {
                     label: if c == 0 {
-                        format!("{} configurations", arm.steps.configurations.len())
+                        format!("{} configurations, a line each", arm.steps.configurations.len())
                     } else {
                         String::new()
                     },

@@ -173,7 +173,8 @@ fn in_kwargs(e: denoc::Error) -> PyErr {
 }
 
 /// The `denoc simplify --json` object: the library's, with the flags of each alternative
-/// (`options`) and the file written (`output`: none here, `Robot.save` writes files).
+/// (`options`) and the files written (`output` and `report`: none here, `Robot.save` and
+/// `Design.report` write files).
 fn to_json(r: &SimplifyReport) -> PyResult<serde_json::Value> {
     let mut j = r.to_json().py()?;
     if let Some(alternatives) = j.get_mut("alternatives").and_then(serde_json::Value::as_array_mut) {
@@ -182,6 +183,7 @@ fn to_json(r: &SimplifyReport) -> PyResult<serde_json::Value> {
         }
     }
     j["output"] = serde_json::Value::Null;
+    j["report"] = serde_json::Value::Null;
     Ok(j)
 }
 

@@ -49,7 +49,8 @@ pub use price::{price, BeforeAfter, JointFigures, Price, PriceOptions, Range};
 pub use pseudo_inertia::{project_psd, symmetric_eigen, PseudoInertia};
 pub use simplify::{
     simplify, verify, Alternative, AlternativeRequest, DesignMode, GimTarget, LinkChange, LinkRule, Lump, LumpedResult,
-    NamedLink, Outcome, Reason, Redesign, SimplifyReport, SimplifyRequest, SimplifyTarget, Udu, Verification,
+    NamedLink, Objective, Outcome, Reason, Redesign, SimplifyReport, SimplifyRequest, SimplifyTarget, Udu,
+    Verification,
 };
 pub use solver::{
     solve, ComEllipsoid, Constraint, DesignProblem, LinkOptions, LinkReport, LinkScale, Margin, Residual, Solution,

@@ -111,6 +111,11 @@ pub struct SimplifyArgs {
     /// entry, bounded over the whole joint space) instead of not at all (constant target only)
     #[arg(long, value_name = "X", allow_negative_numbers = true)]
     tolerance: Option<f64>,
+    /// What the counter-masses' design minimizes besides the distance to the original:
+    /// nearest (the distance alone), mass (added mass), inertia (added inertia the motors see)
+    /// or mix:W (W · mass + (1 − W) · inertia, each relative to the original's)
+    #[arg(long, value_name = "O", default_value = "nearest", value_parser = denoc::design::Objective::parse)]
+    objective: denoc::design::Objective,
     /// Random configurations of the verification, 1 to 1000000 (each costs a GIM evaluation
     /// per design verified)
     #[arg(long, value_name = "N", default_value_t = 1000, allow_negative_numbers = true)]
@@ -185,6 +190,7 @@ fn request(robot: &Robot, args: &SimplifyArgs) -> anyhow::Result<SimplifyRequest
         material: args.material,
         shape: args.shape,
         tolerance: args.tolerance,
+        objective: args.objective,
         samples: usize::try_from(args.samples).unwrap_or(usize::MAX),
         seed: args.seed,
     };

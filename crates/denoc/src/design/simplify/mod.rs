@@ -85,7 +85,8 @@ pub use outcome::{DesignMode, LinkChange, Outcome, Redesign, SimplifyReport, Udu
 pub use pareto::{pareto, Pareto, ParetoPoint, PARETO_FRACTIONS};
 pub use reasons::{NamedLink, Reason};
 pub use request::{
-    AlternativeRequest, GimTarget, LinkRule, Lump, SimplifyRequest, SimplifyTarget, MAX_SAMPLES, REACH_FACTOR,
+    AlternativeRequest, GimTarget, LinkRule, Lump, Objective, SimplifyRequest, SimplifyTarget, MAX_SAMPLES,
+    REACH_FACTOR,
 };
 pub use verify::{verify, Verification};
 
@@ -209,6 +210,7 @@ fn search(work: &Robot, request: &SimplifyRequest, scope: &Scope, original: &ana
     let b =
         DVector::from_iterator(a.nrows(), std::iter::repeat_n(0.0, target_rows.nrows()).chain(rule_b.iter().copied()));
     let base = DesignProblem::new(a, b, pi0.clone())?;
+    let cost = rows::objective_cost(work, request.objective, &pi0)?;
     let mut near = match request.tolerance {
         Some(x) => Some(near::NearConstant::new(work, scope, x, &original.gim_mean, &pi0)?),
         None => None,
@@ -239,6 +241,9 @@ fn search(work: &Robot, request: &SimplifyRequest, scope: &Scope, original: &ana
         let mut room = Room { envelopes: &envelopes, tuning: build::Tuning::new(work.dof()) };
         for round in 0..near.as_ref().map_or(1, |_| near::ROUNDS) {
             let mut problem = base.clone();
+            if mode == DesignMode::GainOnly {
+                problem.cost = cost.clone();
+            }
             if let Some(nc) = &near {
                 problem.inequalities = nc.inequalities();
             }

@@ -10,6 +10,52 @@ use std::fmt;
 /// ([`SimplifyRequest::envelope_radius`]).
 pub const REACH_FACTOR: f64 = 1.5;
 
+/// What the counter-masses' design (the gain-only mode) minimizes. The solver finds the
+/// nearest design in its scaled metric; a cost `cᵀπ` linear in the parameters is traded
+/// against that distance by moving the solver's anchor against it
+/// ([`crate::design::DesignProblem::cost`]). Added mass and the added inertia the motors see
+/// (the sum of the GIM diagonal's means over the joint space, [`crate::design::price()`]'s
+/// reflected inertia) are both linear in π. The free mode always takes the nearest design.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Objective {
+    /// The nearest design (the scaled pseudo-inertia distance alone).
+    Nearest,
+    /// Least added mass.
+    AddedMass,
+    /// Least added reflected inertia.
+    ReflectedInertia,
+    /// `w ·` added mass / the arm's mass `+ (1 − w) ·` added inertia / the original's, w in
+    /// [0, 1].
+    Mix(f64),
+}
+
+impl Objective {
+    /// Parse `nearest`, `mass`, `inertia` or `mix:W` (the CLI's `--objective`).
+    ///
+    /// # Errors
+    /// A message naming the value and what is accepted.
+    ///
+    /// ```
+    /// use denoc::design::Objective;
+    /// assert_eq!(Objective::parse("mix:0.25").unwrap(), Objective::Mix(0.25));
+    /// assert!(Objective::parse("mix:2").is_err() && Objective::parse("volume").is_err());
+    /// ```
+    pub fn parse(text: &str) -> std::result::Result<Objective, String> {
+        match text {
+            "nearest" => Ok(Objective::Nearest),
+            "mass" => Ok(Objective::AddedMass),
+            "inertia" => Ok(Objective::ReflectedInertia),
+            _ => match text.strip_prefix("mix:").map(str::parse::<f64>) {
+                Some(Ok(w)) if (0.0..=1.0).contains(&w) => Ok(Objective::Mix(w)),
+                _ => Err(format!(
+                    "'{text}': expected nearest, mass, inertia or mix:W with W in [0, 1] (the weight of the mass)"
+                )),
+            },
+        }
+    }
+}
+
 /// The largest number of verification samples [`super::simplify`] accepts: each costs a GIM
 /// (and every fifth a Coriolis matrix) per verified design, so a million keeps a run on a
 /// 7-joint arm to seconds, and the memory does not grow with it.
@@ -250,6 +296,9 @@ pub struct SimplifyRequest {
     /// [`super::Verification::exact_variation`]) instead of none; `None` (the default) for
     /// exactly constant. Only with the `constant` GIM target.
     pub tolerance: Option<f64>,
+    /// What the counter-masses' design minimizes besides the distance to the original
+    /// ([`Objective`]; default [`Objective::Nearest`]).
+    pub objective: Objective,
     /// Accept the free mode (mass centres and inertias moved, material possibly removed) when
     /// counter-masses alone fail. Off by default (links only gain material); the free design is
     /// then offered as an alternative.
@@ -281,6 +330,7 @@ impl SimplifyRequest {
             material: Material::Steel,
             shape: PartShape::Block,
             tolerance: None,
+            objective: Objective::Nearest,
             allow_free: false,
             solver: SolverOptions::default(),
         }

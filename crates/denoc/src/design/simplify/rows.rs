@@ -1,7 +1,7 @@
 //! The target and the link rules as linear equations on the standard parameters (module
 //! documentation of [`super`], steps 1 and 3).
 
-use super::request::{GimTarget, LinkRule, Scope, SimplifyTarget};
+use super::request::{GimTarget, LinkRule, Objective, Scope, SimplifyTarget};
 use super::RANK_TOLERANCE;
 use crate::analysis::{self, Target};
 use crate::{Result, Robot};
@@ -176,4 +176,34 @@ pub(super) fn chop(mut m: DMatrix<f64>) -> DMatrix<f64> {
         }
     }
     m
+}
+
+/// The linear cost of an [`Objective`] on the parameters π (10 per link), each part
+/// normalized by its value on the original (`pi0`): added mass over the arm's mass, the sum of
+/// the GIM diagonal's means over the original's; `None` for the nearest design.
+pub(super) fn objective_cost(work: &Robot, objective: Objective, pi0: &DVector<f64>) -> Result<Option<DVector<f64>>> {
+    let n = work.dof();
+    let (mass_weight, inertia_weight) = match objective {
+        Objective::Nearest => return Ok(None),
+        Objective::AddedMass => (1.0, 0.0),
+        Objective::ReflectedInertia => (0.0, 1.0),
+        Objective::Mix(w) => (w, 1.0 - w),
+    };
+    let mut cost = DVector::zeros(10 * n);
+    if mass_weight > 0.0 {
+        let total = work.total_mass().max(f64::MIN_POSITIVE);
+        for k in 0..n {
+            cost[10 * k] += mass_weight / total;
+        }
+    }
+    if inertia_weight > 0.0 {
+        let diagonal: Vec<(usize, usize)> = (0..n).map(|i| (i, i)).collect();
+        let mut rows = DVector::zeros(10 * n);
+        for (mean, _) in analysis::element_coefficients(work, &diagonal)? {
+            rows += mean;
+        }
+        let at_original = rows.dot(pi0).abs().max(f64::MIN_POSITIVE);
+        cost += rows * (inertia_weight / at_original);
+    }
+    Ok(Some(cost))
 }

@@ -228,7 +228,18 @@ pub struct DesignProblem {
     /// Inequalities `aᵀπ ≤ β` across links (a: 10 per link), e.g. bounds on Fourier
     /// coefficients of a near-constant target. None by default.
     pub inequalities: Vec<(DVector<f64>, f64)>,
+    /// A linear cost `cᵀπ` (10 per link) traded against the distance: the solver then
+    /// minimizes `½‖x − x₀‖² + λ (Q⁻ᵀc)ᵀ x` in its scaled coordinates, i.e. it projects the
+    /// anchor `x₀ − λ Q⁻ᵀc` instead of x₀, with λ such that the anchor moves by
+    /// [`COST_PULL`]` · max(‖x₀‖, 1)` (only the direction of c matters). `None` (the default):
+    /// the nearest design.
+    pub cost: Option<DVector<f64>>,
 }
+
+/// How far a [`DesignProblem::cost`] moves the solver's anchor, relative to `max(‖x₀‖, 1)`:
+/// far enough that the cost decides between designs at about the same distance, near enough
+/// that the projection stays well conditioned.
+pub const COST_PULL: f64 = 4.0;
 
 impl DesignProblem {
     /// A problem with default [`LinkOptions`] per link, named `link 1`, `link 2`, ...: each
@@ -270,7 +281,7 @@ impl DesignProblem {
             .enumerate()
             .map(|(k, s)| LinkOptions::new(format!("link {}", k + 1), s.unwrap_or(fallback)))
             .collect();
-        Ok(DesignProblem { a, b, pi0, links, inequalities: Vec::new() })
+        Ok(DesignProblem { a, b, pi0, links, inequalities: Vec::new(), cost: None })
     }
     /// Number of links.
     pub fn n_links(&self) -> usize {

@@ -209,6 +209,26 @@ impl Setup {
         }
         let tol = options.tolerance * x0.norm().max(1.0);
         let guard = 4.0 * tol;
+        if let Some(c) = &problem.cost {
+            if c.len() != n_params {
+                return Err(Error::DimensionMismatch {
+                    what: "cost (10 per link)".into(),
+                    expected: n_params,
+                    found: c.len(),
+                });
+            }
+            check_finite("cost", c.as_slice())?;
+            // cᵀπ = (Q⁻ᵀc)ᵀx: the anchor moves against that gradient (DesignProblem::cost)
+            let mut g = DVector::zeros(n_params);
+            for k in 0..n {
+                let ck = V10::from_iterator(c.rows(10 * k, 10).iter().copied());
+                g.fixed_rows_mut::<10>(10 * k).copy_from(&(q_inv[k].transpose() * ck));
+            }
+            let norm = g.norm();
+            if norm > 0.0 {
+                x0.axpy(-super::options::COST_PULL * x0.norm().max(1.0) / norm, &g, 1.0);
+            }
+        }
 
         // Constraint rows in x coordinates: Ã = A · diag(Q⁻¹), then the fixed parameters.
         let n_fixed: usize = problem.links.iter().map(|o| o.fixed.iter().filter(|&&f| f).count()).sum();

@@ -64,6 +64,8 @@ pub struct SimplifyOptions {
     pub shape: PartShape,
     /// A near-constant target: the GIM variation accepted (relative).
     pub tolerance: Option<f64>,
+    /// What the counter-masses' design minimizes.
+    pub objective: crate::design::Objective,
     /// Random configurations of the verification.
     pub samples: usize,
     /// Seed of every random sample.
@@ -91,6 +93,7 @@ impl Default for SimplifyOptions {
             material: r.material,
             shape: r.shape,
             tolerance: None,
+            objective: r.objective,
             samples: r.samples,
             seed: r.seed,
         }
@@ -157,6 +160,7 @@ impl SimplifyOptions {
         req.material = self.material;
         req.shape = self.shape;
         req.tolerance = self.tolerance;
+        req.objective = self.objective;
         for e in &self.envelope {
             if e.link > posed {
                 return Err(refuse(

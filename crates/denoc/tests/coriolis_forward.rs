@@ -309,6 +309,7 @@ fn spec_from_fixture(name: &str, data: &serde_json::Value) -> RobotSpec {
                 com: vec3(&j["body_com_in_joint_frame"]),
                 inertia: Sym3::new(i[0], i[4], i[8], i[1], i[2], i[5]),
             },
+            geometry: Vec::new(),
         });
     }
     spec

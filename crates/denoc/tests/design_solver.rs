@@ -790,7 +790,7 @@ fn unchecked_robot(robot: &Robot, pi: &DVector<f64>) -> Robot {
         .map(|(k, l)| {
             let si = spatial_inertia_of(&block(pi, k));
             let inertial = model::Inertial { mass: si.mass, com: si.com(), inertia: si.inertia_about_com() };
-            model::Link { name: l.name.clone(), inertial }
+            model::Link { name: l.name.clone(), inertial, geometry: Vec::new() }
         })
         .collect();
     Robot::from_compiled(

@@ -413,6 +413,7 @@ fn fully_symbolic(robot: &Robot, names: &mut AtomNames) -> (Robot<Poly>, Vec<(At
                         param(names, format!("I{n}yz"), i.yz),
                     ),
                 },
+                geometry: Vec::new(),
             }
         })
         .collect();

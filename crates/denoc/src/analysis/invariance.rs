@@ -408,6 +408,7 @@ pub(crate) fn unit_arm(robot: &Robot, k: usize, param: StandardParameter) -> Rob
         .map(|(i, l)| Link {
             name: l.name.clone(),
             inertial: if i == k { unit_inertial(param) } else { massless.clone() },
+            geometry: Vec::new(),
         })
         .collect();
     Robot::from_compiled(

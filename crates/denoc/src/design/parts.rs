@@ -229,15 +229,15 @@ impl Part {
     /// The part as a URDF attachment named `name` ([`crate::model::urdf::Attachment`]): a
     /// block's frame along its edges, a cylinder's with z along its axis.
     pub fn attachment(&self, name: String) -> crate::model::urdf::Attachment {
-        use crate::model::urdf::{Attachment, Geometry};
+        use crate::model::{urdf::Attachment, Shape};
         let (r, [axial, second, third]) = (self.rotation(), self.principal_inertia());
         let (rotation, inertia, geometry) = match &self.solid {
-            Solid::Block { size, .. } => (r, [axial, second, third], Geometry::Box(*size)),
+            Solid::Block { size, .. } => (r, [axial, second, third], Shape::Box(*size)),
             // columns (second, third, axis): z along the axis, still a rotation
             Solid::Cylinder { radius, length } => (
                 Mat3::from_cols(r.col(1), r.col(2), r.col(0)),
                 [second, third, axial],
-                Geometry::Cylinder { radius: *radius, length: *length },
+                Shape::Cylinder { radius: *radius, length: *length },
             ),
         };
         Attachment {

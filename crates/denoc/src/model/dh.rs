@@ -114,7 +114,7 @@ impl DhTable {
                 axis: Vec3::unit_z(),
                 limits: link.limits,
             });
-            link_specs.push(LinkSpec { name: link.link.clone(), inertial });
+            link_specs.push(LinkSpec { name: link.link.clone(), inertial, geometry: Vec::new() });
         }
         RobotSpec {
             name: name.to_string(),

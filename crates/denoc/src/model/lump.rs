@@ -15,7 +15,8 @@ impl Robot {
     /// with k = `keep` (1-based; `links()[keep - 1]` in code). The lumped link's mass, mass
     /// centre and inertia about that centre are read off `M'_k`; joints `1 … keep`, links
     /// `1 … keep − 1`, gravity, base and source are unchanged, and a DH table keeps its
-    /// first `keep` rows. The name gains a `-lumped` suffix.
+    /// first `keep` rows. The lumped link's geometry ([`super::Link::geometry`]) is its own
+    /// and that of links `keep + 1 … n`, placed by ᵏX_j. The name gains a `-lumped` suffix.
     ///
     /// This is the arm's own dynamics with the distal joints held still: at any proximal
     /// `q`, its GIM is the upper-left `keep × keep` block of the full GIM at `(q, at)`, its
@@ -74,11 +75,15 @@ impl Robot {
         }
         // ᵏX_j = X_{k+1}(at_1) ⋯ X_j(at_{j−k}); M'_k = M_k + Σ_{j>k} ᵏX_jᵀ M_j ᵏX_j
         let mut payload = self.spatial_inertias()[keep - 1].clone();
+        let mut geometry = self.links()[keep - 1].geometry.clone();
         let (mut chain, mut x) = (TwistPropagation::identity(), TwistPropagation::identity());
-        for ((joint, m), &q) in self.joints()[keep..].iter().zip(&self.spatial_inertias()[keep..]).zip(at) {
+        let distal = self.joints()[keep..].iter().zip(&self.spatial_inertias()[keep..]).zip(&self.links()[keep..]);
+        for (((joint, m), link), &q) in distal.zip(at) {
             JointPosition::of(joint.kind, q).placed_into(&joint.placement, &mut x);
             chain = chain.then(&x);
             payload.add_assign(&chain.inertia_to_parent(m));
+            // the link's collision or visual elements, placed in the payload link's frame
+            geometry.extend(link.geometry.iter().map(|g| g.placed(&chain)));
         }
         let mut spec = self.to_spec();
         spec.name = format!("{}-lumped", self.name());
@@ -86,6 +91,7 @@ impl Robot {
         spec.links.truncate(keep);
         spec.links[keep - 1].inertial =
             Inertial { mass: payload.mass, com: payload.com(), inertia: payload.inertia_about_com() };
+        spec.links[keep - 1].geometry = geometry;
         if let Some(dh) = &mut spec.dh {
             dh.rows.truncate(keep);
         }

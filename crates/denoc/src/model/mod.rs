@@ -5,9 +5,11 @@
 //! compiles it into the immutable form the kernels read.
 
 pub mod dh;
+pub mod geometry;
 mod lines;
 mod load;
 mod lump;
+pub mod mesh;
 pub mod parameters;
 mod robot;
 pub mod samples;
@@ -18,6 +20,7 @@ pub mod urdf;
 mod validate;
 
 pub use dh::{DhConvention, DhRow, DhTable};
+pub use geometry::{Element, Geometry, Shape};
 pub use load::{
     bundled, bundled_spec, load, load_spec, load_spec_with_values, load_with_values, LoadOptions, MAX_LINKS,
     MAX_MODEL_BYTES,

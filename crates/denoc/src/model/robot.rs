@@ -1,7 +1,7 @@
 //! The validated, immutable serial arm every kernel reads.
 
 use super::validate::{self, Problem, Severity};
-use super::DhTable;
+use super::{DhTable, Geometry};
 use crate::spatial::{JointKind, JointRate, Mat3, SpatialInertia, Sym3, TwistPropagation, Vec3};
 use crate::{Error, Result, Scalar};
 use serde::{Deserialize, Serialize};
@@ -71,6 +71,9 @@ pub struct LinkSpec {
     pub name: String,
     /// Mass properties in the link frame.
     pub inertial: Inertial<f64>,
+    /// Collision (or visual) geometry in the link frame ([`super::geometry`]; empty for
+    /// TOML and DH models).
+    pub geometry: Vec<Geometry>,
 }
 
 /// A serial arm as read from a file, before validation: what loaders produce.
@@ -154,6 +157,19 @@ pub struct Link<S = f64> {
     pub name: String,
     /// Mass properties in the link (= joint) frame.
     pub inertial: Inertial<S>,
+    /// Collision (or visual) geometry in the compiled link frame ([`super::geometry`];
+    /// empty for TOML and DH models).
+    ///
+    /// ```
+    /// use denoc::model::{Element, Shape};
+    /// let ur5 = denoc::model::bundled("ur5").unwrap();
+    /// let wrist3 = &ur5.links()[5];
+    /// // its collision mesh, and the 1 cm box of the tool link welded to it
+    /// assert!(matches!(wrist3.geometry[0].shape, Shape::Mesh { .. }));
+    /// assert!(wrist3.geometry.iter().any(|g| g.shape == Shape::Box([0.01; 3]) && g.element == Element::Collision));
+    /// assert!(denoc::model::bundled("puma560").unwrap().links().iter().all(|l| l.geometry.is_empty()));
+    /// ```
+    pub geometry: Vec<Geometry>,
 }
 
 /// A validated, immutable serial arm with n one-degree-of-freedom joints.
@@ -217,7 +233,8 @@ impl Robot<f64> {
                 com: align.tr_mul_vec(&l.inertial.com),
                 inertia: l.inertial.inertia.rotated_tr(&align),
             };
-            links.push(Link { name: l.name.clone(), inertial });
+            let geometry = l.geometry.iter().map(|g| g.in_axes(&align)).collect();
+            links.push(Link { name: l.name.clone(), inertial, geometry });
             prev_align = align;
         }
         Ok(Robot::from_compiled(spec.name, spec.source, spec.base, joints, links, spec.gravity, spec.dh, problems))
@@ -269,7 +286,11 @@ impl Robot<f64> {
                     limits: j.limits,
                 })
                 .collect(),
-            links: self.links.iter().map(|l| LinkSpec { name: l.name.clone(), inertial: l.inertial.clone() }).collect(),
+            links: self
+                .links
+                .iter()
+                .map(|l| LinkSpec { name: l.name.clone(), inertial: l.inertial.clone(), geometry: l.geometry.clone() })
+                .collect(),
             dh: self.dh.clone(),
         }
     }
@@ -347,6 +368,7 @@ impl<S: Scalar> Robot<S> {
                     com: l.inertial.com.map(&mut f),
                     inertia: l.inertial.inertia.map(&mut f),
                 },
+                geometry: l.geometry.clone(),
             })
             .collect();
         Robot::from_compiled(

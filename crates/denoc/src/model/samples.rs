@@ -171,6 +171,7 @@ pub fn random_chain(n: usize, seed: u64, prismatic: f64) -> RobotSpec {
         links.push(LinkSpec {
             name: format!("l{}", i + 1),
             inertial: Inertial { mass, com: random_vec(&mut rng, 0.3), inertia },
+            geometry: Vec::new(),
         });
     }
     RobotSpec {

@@ -411,7 +411,7 @@ impl SymbolicModel {
                         DhConvention::Modified => (x_then_z(p(&row.a), row.alpha, p(&row.d), row.theta), inertial),
                     };
                     joints.push(Joint { name: l.joint.clone(), kind: l.kind, placement, limits: l.limits });
-                    links.push(super::Link { name: l.name.clone(), inertial });
+                    links.push(super::Link { name: l.name.clone(), inertial, geometry: Vec::new() });
                 }
                 let rows = rows
                     .iter()
@@ -443,7 +443,7 @@ impl SymbolicModel {
                         inertia: inertial.inertia.rotated_tr(&turn),
                         mass: inertial.mass,
                     };
-                    links.push(super::Link { name: l.name.clone(), inertial });
+                    links.push(super::Link { name: l.name.clone(), inertial, geometry: Vec::new() });
                     prev_align = align;
                 }
                 doc.frames_dh.as_ref().map(symbolic_table)

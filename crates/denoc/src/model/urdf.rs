@@ -34,6 +34,10 @@
 //!   position range given) is read as "no limits".
 //! * **Mass**: a link without `<inertial>` has zero mass: fine when it is welded to a real
 //!   link; a moving link whose total mass is 0 is reported by [`Robot::new`].
+//! * **Geometry**: each URDF link's `<collision>` elements, or its `<visual>` ones when it
+//!   has none (box, cylinder, sphere, capsule, mesh file and scale, with their `<origin>`),
+//!   are kept in the link's [`LinkSpec::geometry`], a welded or lumped link's in the frame of
+//!   the link it joins ([`crate::model::geometry`]). Mesh files are not opened here.
 //! * **Gravity**: URDF has none; denoc uses 9.81 m/s² along −z of the root link.
 //!
 //! * **Limits**: `effort` and `velocity` may be left out (unknown, 0 in [`Limits`]); negative
@@ -41,8 +45,8 @@
 //!
 //! Rotations come from [`Mat3::from_rpy`], exact within 1e-12 rad of multiples of 90° (see
 //! `docs/model-format.md`, "Angles near multiples of 90°"). Numbers that are not finite
-//! (`nan`, `inf`) and negative masses are refused by name; a literal beyond the range of
-//! `f64` (`1e400`) is refused as out of range.
+//! (`nan`, `inf`, also in collision and visual elements) and negative masses are refused by
+//! name; a literal beyond the range of `f64` (`1e400`) is refused as out of range.
 //!
 //! **Before parsing**, one non-recursive pass bounds the input: at most
 //! [`crate::model::MAX_MODEL_BYTES`] bytes, [`MAX_DEPTH`] levels of nesting,
@@ -66,7 +70,7 @@
 use super::samples::STANDARD_GRAVITY;
 #[cfg(doc)]
 use super::Robot;
-use super::{check_inertial, Inertial, JointSpec, Limits, LinkSpec, Problem, RobotSpec, Severity};
+use super::{check_inertial, Geometry, Inertial, JointSpec, Limits, LinkSpec, Problem, RobotSpec, Severity};
 use crate::model::lines::LineIndex;
 use crate::spatial::{JointKind, Mat3, Sym3, TwistPropagation, Vec3};
 use crate::text::truncated;
@@ -77,11 +81,14 @@ use std::fmt::Write as _;
 use urdf_rs::JointType;
 
 mod diagnose;
+mod geometry;
+mod numbers;
 mod prescan;
 mod write;
 
+use numbers::check_numbers;
 pub use prescan::{MAX_DEPTH, MAX_ELEMENTS};
-pub use write::{to_string, to_string_with, Attachment, Geometry};
+pub use write::{to_string, to_string_with, Attachment};
 
 /// Longest message text quoted from a reader (characters).
 const MESSAGE: usize = 300;
@@ -321,16 +328,17 @@ impl<'u> Tree<'u> {
         let mut joints = Vec::new();
         let mut links = Vec::new();
         let mut hidden = Vec::new();
-        // Mass properties of the current body (None: the fixed base) in its frame, and the
-        // placement of the current chain link in that frame.
-        let mut body: Option<(String, Vec<Piece>)> = None;
+        // Mass properties and geometry of the current body (None: the fixed base) in its
+        // frame, and the placement of the current chain link in that frame.
+        let mut body: Option<(String, Vec<Piece>, Vec<Geometry>)> = None;
         let mut link_in_body = TwistPropagation::identity();
         let mut link = self.root();
         for step in 0..=path.len() {
             let next = path.get(step).copied();
-            let pieces = self.subtree_pieces(link, &link_in_body, next);
-            if let Some((_, body_pieces)) = body.as_mut() {
+            let (pieces, geometry) = self.subtree(link, &link_in_body, next);
+            if let Some((_, body_pieces, body_geometry)) = body.as_mut() {
                 body_pieces.extend(pieces);
+                body_geometry.extend(geometry);
             }
             let Some(j) = next else { break };
             let joint = &urdf.joints[j];
@@ -341,9 +349,9 @@ impl<'u> Tree<'u> {
                 link_in_body = link_in_body.then(&origin);
                 continue;
             };
-            if let Some((name, pieces)) = body.take() {
+            if let Some((name, pieces, geometry)) = body.take() {
                 hidden.extend(self.lumped_problems(&pieces));
-                links.push(LinkSpec { name, inertial: lumped(&pieces) });
+                links.push(LinkSpec { name, inertial: lumped(&pieces), geometry });
             }
             joints.push(JointSpec {
                 name: joint.name.clone(),
@@ -352,12 +360,12 @@ impl<'u> Tree<'u> {
                 axis: Vec3::from_array(*joint.axis.xyz),
                 limits: limits(joint),
             });
-            body = Some((urdf.links[link].name.clone(), Vec::new()));
+            body = Some((urdf.links[link].name.clone(), Vec::new(), Vec::new()));
             link_in_body = TwistPropagation::identity();
         }
-        if let Some((name, pieces)) = body {
+        if let Some((name, pieces, geometry)) = body {
             hidden.extend(self.lumped_problems(&pieces));
-            links.push(LinkSpec { name, inertial: lumped(&pieces) });
+            links.push(LinkSpec { name, inertial: lumped(&pieces), geometry });
         }
         let spec = RobotSpec {
             name: if urdf.name.is_empty() { source.to_string() } else { urdf.name.clone() },
@@ -391,21 +399,27 @@ impl<'u> Tree<'u> {
             .collect()
     }
 
-    /// The mass properties of `link` and of every branch below it except the one through
-    /// joint `skip` (the chain), in the body frame (`link_in_body` places `link` there).
-    /// Joints of the branches are taken at q = 0.
-    fn subtree_pieces(&self, link: usize, link_in_body: &TwistPropagation, skip: Option<usize>) -> Vec<Piece> {
-        let mut out = Vec::new();
+    /// The mass properties and the geometry of `link` and of every branch below it except
+    /// the one through joint `skip` (the chain), in the body frame (`link_in_body` places
+    /// `link` there). Joints of the branches are taken at q = 0.
+    fn subtree(
+        &self,
+        link: usize,
+        link_in_body: &TwistPropagation,
+        skip: Option<usize>,
+    ) -> (Vec<Piece>, Vec<Geometry>) {
+        let (mut out, mut shapes) = (Vec::new(), Vec::new());
         let mut stack = vec![(link, link_in_body.clone())];
         while let Some((l, placement)) = stack.pop() {
             out.extend(piece(&self.urdf.links[l].inertial, &placement, l));
+            shapes.extend(geometry::link_geometry(&self.urdf.links[l], &placement));
             for &j in &self.children[l] {
                 if Some(j) != skip {
                     stack.push((self.ends[j].1, placement.then(&origin(&self.urdf.joints[j].origin))));
                 }
             }
         }
-        out
+        (out, shapes)
     }
 }
 
@@ -513,61 +527,6 @@ fn lumped(pieces: &[Piece]) -> Inertial {
         inertia += &p.inertia.add_point_mass(&p.mass, &(&p.com - &com));
     }
     Inertial { mass, com, inertia }
-}
-
-/// Refuse non-finite numbers anywhere in the file and negative masses, naming the link or
-/// joint and the field.
-fn check_numbers(urdf: &urdf_rs::Robot, outline: &Outline, source: &str) -> Result<()> {
-    let bad = |tag: &str, name: &str, message: String| Error::Parse {
-        file: source.to_string(),
-        line: outline.line(tag, name),
-        message: format!("{tag} {}: {message}", quote(name)),
-    };
-    let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
-    let not_finite =
-        |field: &str, v: &[f64]| format!("{field} {v:?} is not finite: every number must be a finite value");
-    for l in &urdf.links {
-        let i = &l.inertial;
-        let t = &i.inertia;
-        let checks: [(&str, &[f64]); 4] = [
-            ("<inertial><origin xyz>", &i.origin.xyz[..]),
-            ("<inertial><origin rpy>", &i.origin.rpy[..]),
-            ("<mass value>", &[i.mass.value]),
-            ("<inertia>", &[t.ixx, t.ixy, t.ixz, t.iyy, t.iyz, t.izz]),
-        ];
-        for (field, v) in checks {
-            if !finite(v) {
-                return Err(bad("link", &l.name, not_finite(field, v)));
-            }
-        }
-        if i.mass.value < 0.0 {
-            return Err(bad("link", &l.name, format!("<mass value> {} is negative", i.mass.value)));
-        }
-    }
-    for j in &urdf.joints {
-        let l = &j.limit;
-        let checks: [(&str, &[f64]); 4] = [
-            ("<origin xyz>", &j.origin.xyz[..]),
-            ("<origin rpy>", &j.origin.rpy[..]),
-            ("<axis xyz>", &j.axis.xyz[..]),
-            ("<limit>", &[l.lower, l.upper, l.velocity, l.effort]),
-        ];
-        for (field, v) in checks {
-            if !finite(v) {
-                return Err(bad("joint", &j.name, not_finite(field, v)));
-            }
-        }
-        for (field, v) in [("effort", l.effort), ("velocity", l.velocity)] {
-            if v < 0.0 {
-                return Err(bad(
-                    "joint",
-                    &j.name,
-                    format!("<limit {field}> {v} is negative: a limit of {field} is a magnitude (0 or more)"),
-                ));
-            }
-        }
-    }
-    Ok(())
 }
 
 /// Names quoted and comma separated, for messages: at most [`NAMES`] of them, each cut to

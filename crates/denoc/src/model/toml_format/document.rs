@@ -143,7 +143,7 @@ impl Document {
                         axis: f.axis.clone(),
                         limits: l.limits,
                     });
-                    links.push(LinkSpec { name: l.name.clone(), inertial: inertial(l) });
+                    links.push(LinkSpec { name: l.name.clone(), inertial: inertial(l), geometry: Vec::new() });
                 }
                 RobotSpec {
                     name: self.name.clone(),

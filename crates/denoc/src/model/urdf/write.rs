@@ -1,6 +1,6 @@
 //! Writing a robot as URDF ([`to_string`]; the rules are in the [module documentation](super)).
 
-use crate::model::Robot;
+use crate::model::{Robot, Shape};
 use crate::spatial::{JointKind, Mat3, Vec3};
 use crate::text::{round_trip, xml_escape};
 use std::fmt::Write as _;
@@ -21,20 +21,6 @@ pub fn to_string(robot: &Robot) -> String {
     to_string_with(robot, &[])
 }
 
-/// The shape of an [`Attachment`] (its visual and collision geometry).
-#[derive(Clone, Debug, PartialEq)]
-pub enum Geometry {
-    /// A box of these edges along the attachment frame's x, y, z (m).
-    Box([f64; 3]),
-    /// A cylinder along the attachment frame's z (m).
-    Cylinder {
-        /// Radius (m).
-        radius: f64,
-        /// Length (m).
-        length: f64,
-    },
-}
-
 /// A rigid part fixed to a moving link, written as a child link on a `fixed` joint with its
 /// inertial, visual and collision elements (a URDF reader lumps it into the link: the
 /// dynamics are those of the link with the part).
@@ -52,19 +38,19 @@ pub struct Attachment {
     pub rotation: Mat3,
     /// Its principal inertia about its mass centre, along its frame's x, y, z (kg·m²).
     pub inertia: [f64; 3],
-    /// Shape.
-    pub geometry: Geometry,
+    /// Its shape (visual and collision geometry), in its frame.
+    pub geometry: Shape,
 }
 
 /// [`to_string`] with parts fixed to the links ([`Attachment`]), each after its link.
 ///
 /// ```
-/// use denoc::model::urdf::{self, Attachment, Geometry};
+/// use denoc::model::{urdf::{self, Attachment}, Shape};
 /// use denoc::spatial::{Mat3, Vec3};
 /// let robot = denoc::model::bundled("planar-2r").unwrap();
 /// let block = Attachment {
 ///     link: 1, name: "weight".into(), mass: 2.0, position: Vec3::new(-0.1, 0.0, 0.0),
-///     rotation: Mat3::identity(), inertia: [1e-3, 1e-3, 1e-3], geometry: Geometry::Box([0.05, 0.05, 0.1]),
+///     rotation: Mat3::identity(), inertia: [1e-3, 1e-3, 1e-3], geometry: Shape::Box([0.05, 0.05, 0.1]),
 /// };
 /// let text = urdf::to_string_with(&robot, &[block]);
 /// let back = denoc::Robot::new(urdf::parse_str(&text, "with-part.urdf", None).unwrap()).unwrap();
@@ -148,10 +134,17 @@ fn write_attachment(out: &mut String, parent: &str, a: &Attachment) {
     let rpy = a.rotation.to_rpy();
     let _ = writeln!(out, "    <origin xyz=\"{}\" rpy=\"{}\"/>", triple(&a.position.to_array()), triple(&rpy));
     let _ = writeln!(out, "  </joint>");
-    let geometry = match a.geometry {
-        Geometry::Box([x, y, z]) => format!("<box size=\"{}\"/>", triple(&[x, y, z])),
-        Geometry::Cylinder { radius, length } => {
-            format!("<cylinder radius=\"{}\" length=\"{}\"/>", round_trip(radius), round_trip(length))
+    let geometry = match &a.geometry {
+        Shape::Box(size) => format!("<box size=\"{}\"/>", triple(size)),
+        Shape::Cylinder { radius, length } => {
+            format!("<cylinder radius=\"{}\" length=\"{}\"/>", round_trip(*radius), round_trip(*length))
+        }
+        Shape::Sphere { radius } => format!("<sphere radius=\"{}\"/>", round_trip(*radius)),
+        Shape::Capsule { radius, length } => {
+            format!("<capsule radius=\"{}\" length=\"{}\"/>", round_trip(*radius), round_trip(*length))
+        }
+        Shape::Mesh { filename, scale } => {
+            format!("<mesh filename=\"{}\" scale=\"{}\"/>", xml_escape(filename), triple(scale))
         }
     };
     let [ixx, iyy, izz] = a.inertia.map(round_trip);

@@ -3,12 +3,13 @@
 //!
 //! # The envelope
 //!
-//! Each link's [`Envelope`] is a region of its compiled link frame (origin on the joint axis,
-//! z along it): by default a **capsule** around the link's kinematic segment — from its joint
-//! origin to the next joint's origin (the last link: to its mass centre) — of radius
-//! `r = DEFAULT_ENVELOPE_RADIUS · L`, L the arm's length scale (the sum of the distances
-//! between consecutive joint origins plus twice the last link's mass-centre distance), or a
-//! capsule or an axis-aligned **box** given per link.
+//! Each link's [`Envelope`] is one convex region of its compiled link frame (origin on the
+//! joint axis, z along it): by default a **capsule** around the link's kinematic segment —
+//! from its joint origin to the next joint's origin (the last link: to its mass centre) — of
+//! radius `r = DEFAULT_ENVELOPE_RADIUS · L`, L the arm's length scale (the sum of the
+//! distances between consecutive joint origins plus twice the last link's mass-centre
+//! distance), or a capsule, a **box** (axis-aligned or turned) or a **cylinder** given per
+//! link or made from the link's geometry ([`super::geometry_envelopes`]).
 //!
 //! # Added material inside an ellipsoid
 //!
@@ -26,12 +27,13 @@
 //! A capsule of half-length h and radius r holds the ellipsoid with semi-axes
 //! `(h + r, r, r)` along its segment (its cross-section radius `r √(1 − t²/(h+r)²)` stays
 //! within the capsule's at every distance t from the centre); a box holds the ellipsoid
-//! with semi-axes its half-sides. The solver uses that inscribed ellipsoid, shrunk when the
+//! with semi-axes its half-sides along its edges; a cylinder of half-length h the ellipsoid
+//! `(h, r, r)` along its axis (|t| ≤ h and a cross-section radius at most r). The solver uses that inscribed ellipsoid, shrunk when the
 //! solid parts that build the added body need room ([`super::parts`]); the parts are then
 //! checked against the envelope itself ([`Envelope::excess`]).
 
-use super::serialize::vec3;
-use crate::spatial::Vec3;
+use super::serialize::{optional_mat3, vec3};
+use crate::spatial::{Mat3, Vec3};
 use crate::Robot;
 use nalgebra::{Matrix3, Matrix4, Vector3};
 use serde::Serialize;
@@ -39,8 +41,9 @@ use serde::Serialize;
 /// Default radius of a link's capsule, relative to the arm's length scale.
 pub const DEFAULT_ENVELOPE_RADIUS: f64 = 0.1;
 
-/// A region of a link's compiled frame where material may be added.
-/// Serialized as `{kind: "capsule", from, to, radius}` or `{kind: "box", min, max}` (m).
+/// A convex region of a link's compiled frame where material may be added.
+/// Serialized as `{kind: "capsule", from, to, radius}`, `{kind: "box", min, max}` (and
+/// `rotation`, its rows, for a turned box) or `{kind: "cylinder", from, to, radius}` (m).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum Envelope {
@@ -55,14 +58,31 @@ pub enum Envelope {
         /// Radius (m), positive.
         radius: f64,
     },
-    /// The axis-aligned box `min ≤ x ≤ max` (m).
+    /// The box `min ≤ Rᵀx ≤ max` (m): axis-aligned when `rotation` is `None`, else with its
+    /// edges along the columns of R = `rotation`, `min` and `max` being coordinates along
+    /// those edges ([`Envelope::oriented_box`]).
     Box {
-        /// Lower corner (m).
+        /// Lower corner, in the box's axes (m).
         #[serde(serialize_with = "vec3")]
         min: Vec3,
-        /// Upper corner (m).
+        /// Upper corner, in the box's axes (m).
         #[serde(serialize_with = "vec3")]
         max: Vec3,
+        /// R: the box's edge directions as columns, in the link frame; `None` for the link
+        /// frame's axes (serialized only when present, as its rows).
+        #[serde(skip_serializing_if = "Option::is_none", serialize_with = "optional_mat3")]
+        rotation: Option<Mat3>,
+    },
+    /// The solid cylinder of `radius` around the segment from `from` to `to` (flat ends).
+    Cylinder {
+        /// Centre of one end face (m).
+        #[serde(serialize_with = "vec3")]
+        from: Vec3,
+        /// Centre of the other (m), not `from`.
+        #[serde(serialize_with = "vec3")]
+        to: Vec3,
+        /// Radius (m), positive.
+        radius: f64,
     },
 }
 
@@ -160,23 +180,21 @@ impl Envelope {
     pub fn inscribed_ellipsoid(&self) -> Ellipsoid {
         match self {
             Envelope::Capsule { from, to, radius } => {
-                let d = na(to) - na(from);
-                let half = 0.5 * d.norm();
-                let centre = (from + to).scale(&0.5);
-                let axes = if half > 0.0 {
-                    let u = d / (2.0 * half);
-                    let (v, w) = orthonormal_complement(&u);
-                    Matrix3::from_columns(&[u, v, w])
-                } else {
-                    Matrix3::identity()
-                };
+                let (centre, half, axes) = segment(from, to);
                 Ellipsoid { centre, axes, semi_axes: [half + radius, *radius, *radius] }
             }
-            Envelope::Box { min, max } => Ellipsoid {
-                centre: (min + max).scale(&0.5),
-                axes: Matrix3::identity(),
-                semi_axes: [0.5 * (max.x - min.x), 0.5 * (max.y - min.y), 0.5 * (max.z - min.z)],
-            },
+            Envelope::Cylinder { from, to, radius } => {
+                let (centre, half, axes) = segment(from, to);
+                Ellipsoid { centre, axes, semi_axes: [half, *radius, *radius] }
+            }
+            Envelope::Box { min, max, rotation } => {
+                let centre = (min + max).scale(&0.5);
+                let semi_axes = [0.5 * (max.x - min.x), 0.5 * (max.y - min.y), 0.5 * (max.z - min.z)];
+                match rotation {
+                    None => Ellipsoid { centre, axes: Matrix3::identity(), semi_axes },
+                    Some(r) => Ellipsoid { centre: r.mul_vec(&centre), axes: to_na(r), semi_axes },
+                }
+            }
         }
     }
     /// How far the point `p` lies outside the envelope (m; ≤ 0 inside).
@@ -196,32 +214,133 @@ impl Envelope {
                 let t = if len2 > 0.0 { ((x - a).dot(&d) / len2).clamp(0.0, 1.0) } else { 0.0 };
                 (x - a - d * t).norm() - radius
             }
-            Envelope::Box { min, max } => {
-                let (lo, hi, x) = (na(min), na(max), na(p));
+            Envelope::Cylinder { from, to, radius } => {
+                let (a, d, x) = (na(from), na(to) - na(from), na(p));
+                let len = d.norm();
+                if len == 0.0 {
+                    return (x - a).norm(); // degenerate: only its centre is inside
+                }
+                let u = d / len;
+                let t = (x - a).dot(&u);
+                let axial = (-t).max(t - len);
+                axial.max((x - a - u * t).norm() - radius)
+            }
+            Envelope::Box { min, max, rotation } => {
+                let x = match rotation {
+                    None => na(p),
+                    Some(r) => na(&r.tr_mul_vec(p)),
+                };
+                let (lo, hi) = (na(min), na(max));
                 (0..3).map(|i| (lo[i] - x[i]).max(x[i] - hi[i])).fold(f64::NEG_INFINITY, f64::max)
             }
         }
     }
-    /// The envelope with its cross-section grown by `factor` (the capsule's radius; the box
-    /// about its centre).
+    /// The envelope with its cross-section grown by `factor` (the capsule's radius; the box,
+    /// and the cylinder's radius and length, about their centres).
     pub fn grown(&self, factor: f64) -> Envelope {
         match self {
             Envelope::Capsule { from, to, radius } => {
                 Envelope::Capsule { from: from.clone(), to: to.clone(), radius: radius * factor }
             }
-            Envelope::Box { min, max } => {
+            Envelope::Cylinder { from, to, radius } => {
+                let c = (from + to).scale(&0.5);
+                let out = |p: &Vec3| &c + &(p - &c).scale(&factor);
+                Envelope::Cylinder { from: out(from), to: out(to), radius: radius * factor }
+            }
+            Envelope::Box { min, max, rotation } => {
                 let c = (min + max).scale(&0.5);
-                Envelope::Box { min: &c + &(min - &c).scale(&factor), max: &c + &(max - &c).scale(&factor) }
+                Envelope::Box {
+                    min: &c + &(min - &c).scale(&factor),
+                    max: &c + &(max - &c).scale(&factor),
+                    rotation: rotation.clone(),
+                }
             }
         }
     }
-    /// The envelope's size across (m): the capsule's radius, the box's smallest half-side.
+    /// The envelope's size across (m): the capsule's radius, the box's smallest half-side,
+    /// the cylinder's radius or half-length, the smaller.
     pub fn cross_section(&self) -> f64 {
         match self {
             Envelope::Capsule { radius, .. } => *radius,
-            Envelope::Box { .. } => self.inscribed_ellipsoid().semi_axes.iter().cloned().fold(f64::INFINITY, f64::min),
+            Envelope::Box { .. } | Envelope::Cylinder { .. } => {
+                self.inscribed_ellipsoid().semi_axes.iter().cloned().fold(f64::INFINITY, f64::min)
+            }
         }
     }
+    /// The volume (m³).
+    ///
+    /// ```
+    /// use denoc::design::Envelope;
+    /// use denoc::spatial::Vec3;
+    /// let unit = Envelope::Box { min: Vec3::zero(), max: Vec3::new(1.0, 2.0, 3.0), rotation: None };
+    /// assert_eq!(unit.volume(), 6.0);
+    /// let ball = Envelope::Capsule { from: Vec3::zero(), to: Vec3::zero(), radius: 1.0 };
+    /// assert!((ball.volume() - 4.0 / 3.0 * std::f64::consts::PI).abs() < 1e-15);
+    /// ```
+    pub fn volume(&self) -> f64 {
+        let pi = std::f64::consts::PI;
+        match self {
+            Envelope::Capsule { from, to, radius } => {
+                pi * radius * radius * (to - from).norm() + 4.0 / 3.0 * pi * radius.powi(3)
+            }
+            Envelope::Cylinder { from, to, radius } => pi * radius * radius * (to - from).norm(),
+            Envelope::Box { min, max, .. } => (max.x - min.x) * (max.y - min.y) * (max.z - min.z),
+        }
+    }
+    /// The box `{R y : min ≤ y ≤ max}`: with `rotation: None` when R is a signed
+    /// permutation (a box turned by multiples of 90°, which is axis-aligned: its corners are
+    /// then turned exactly), else with R.
+    ///
+    /// ```
+    /// use denoc::design::Envelope;
+    /// use denoc::spatial::{Mat3, Vec3};
+    /// let (min, max) = (Vec3::new(0.0, -0.1, -0.2), Vec3::new(0.5, 0.1, 0.2));
+    /// // turned 90° about z: the box from (-0.1, 0, -0.2) to (0.1, 0.5, 0.2), axis-aligned
+    /// let quarter = Envelope::oriented_box(&Mat3::rot_z(0.0, 1.0), &min, &max);
+    /// assert_eq!(quarter, Envelope::Box { min: Vec3::new(-0.1, 0.0, -0.2), max: Vec3::new(0.1, 0.5, 0.2), rotation: None });
+    /// let (c, s) = (0.6, 0.8);
+    /// let turned = Envelope::oriented_box(&Mat3::rot_z(c, s), &min, &max);
+    /// assert!(matches!(turned, Envelope::Box { rotation: Some(_), .. }));
+    /// // the far end of the box's long edge, 0.5 m along its first axis (c, s, 0)
+    /// assert!(turned.excess(&Vec3::new(0.5 * c, 0.5 * s, 0.0)).abs() < 1e-15);
+    /// ```
+    pub fn oriented_box(rotation: &Mat3, min: &Vec3, max: &Vec3) -> Envelope {
+        let signed_permutation = rotation.m.iter().flatten().all(|&x| x == 0.0 || x.abs() == 1.0);
+        if !signed_permutation {
+            return Envelope::Box { min: min.clone(), max: max.clone(), rotation: Some(rotation.clone()) };
+        }
+        let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+        for corner in 0..8 {
+            let pick = |bit: usize, a: f64, b: f64| if corner & bit == 0 { a } else { b };
+            let y = Vec3::new(pick(1, min.x, max.x), pick(2, min.y, max.y), pick(4, min.z, max.z));
+            let x = rotation.mul_vec(&y).to_array();
+            for i in 0..3 {
+                lo[i] = lo[i].min(x[i]);
+                hi[i] = hi[i].max(x[i]);
+            }
+        }
+        Envelope::Box { min: Vec3::from_array(lo), max: Vec3::from_array(hi), rotation: None }
+    }
+}
+
+/// The centre, half-length and axes (first along the segment) of the segment from `from`
+/// to `to` (identity axes for a point).
+fn segment(from: &Vec3, to: &Vec3) -> (Vec3, f64, Matrix3<f64>) {
+    let d = na(to) - na(from);
+    let half = 0.5 * d.norm();
+    let centre = (from + to).scale(&0.5);
+    let axes = if half > 0.0 {
+        let u = d / (2.0 * half);
+        let (v, w) = orthonormal_complement(&u);
+        Matrix3::from_columns(&[u, v, w])
+    } else {
+        Matrix3::identity()
+    };
+    (centre, half, axes)
+}
+
+fn to_na(m: &Mat3) -> Matrix3<f64> {
+    Matrix3::from_fn(|i, j| m.m[i][j])
 }
 
 impl std::fmt::Display for Envelope {
@@ -231,7 +350,14 @@ impl std::fmt::Display for Envelope {
             Envelope::Capsule { from, to, radius } => {
                 write!(f, "capsule from {} to {} m, radius {radius:.4} m", p(from), p(to))
             }
-            Envelope::Box { min, max } => write!(f, "box from {} to {} m", p(min), p(max)),
+            Envelope::Box { min, max, rotation: None } => write!(f, "box from {} to {} m", p(min), p(max)),
+            Envelope::Box { min, max, rotation: Some(r) } => {
+                let [roll, pitch, yaw] = r.to_rpy();
+                write!(f, "box from {} to {} m along axes at rpy ({roll:.4}, {pitch:.4}, {yaw:.4}) rad", p(min), p(max))
+            }
+            Envelope::Cylinder { from, to, radius } => {
+                write!(f, "cylinder from {} to {} m, radius {radius:.4} m", p(from), p(to))
+            }
         }
     }
 }
@@ -293,7 +419,8 @@ mod tests {
 
     #[test]
     fn the_half_space_is_the_mass_weighted_ellipsoid_value() {
-        let e = Envelope::Box { min: Vec3::new(-0.1, -0.2, 0.0), max: Vec3::new(0.3, 0.2, 0.1) }.inscribed_ellipsoid();
+        let e = Envelope::Box { min: Vec3::new(-0.1, -0.2, 0.0), max: Vec3::new(0.3, 0.2, 0.1), rotation: None }
+            .inscribed_ellipsoid();
         let s = e.shape();
         let p = Vec3::new(0.05, 0.1, 0.02);
         let d = na(&p) - na(&e.centre);

@@ -32,6 +32,7 @@
 
 pub mod counter_mass;
 pub mod envelope;
+pub mod geometry;
 pub mod parts;
 pub mod price;
 pub mod pseudo_inertia;
@@ -42,6 +43,7 @@ pub mod solver;
 use crate::model::{spatial_inertia_of, standard_parameters_of};
 pub use counter_mass::{realize, CounterMasses, PointMass, ThinBar};
 pub use envelope::{arm_length_scale, Ellipsoid, Envelope, DEFAULT_ENVELOPE_RADIUS};
+pub use geometry::{geometry_envelopes, EnvelopeSource, GeometryEnvelopes};
 pub use parts::{bom_csv, build_parts, spread_floor, Material, Part, PartShape, Solid, Unbuildable};
 pub use price::{price, BeforeAfter, JointFigures, Price, PriceOptions, Range};
 pub use pseudo_inertia::{project_psd, symmetric_eigen, PseudoInertia};

@@ -2,13 +2,18 @@
 //! matrices as `{xx, yy, zz, xy, xz, yz}`, matrices as rows, and 0-based indices as the
 //! 1-based numbers every output shows.
 
-use crate::spatial::{Sym3, Vec3};
+use crate::spatial::{Mat3, Sym3, Vec3};
 use nalgebra::DMatrix;
 use serde::{Serialize, Serializer};
 
 /// `[x, y, z]`.
 pub(crate) fn vec3<S: Serializer>(v: &Vec3, s: S) -> Result<S::Ok, S::Error> {
     v.to_array().serialize(s)
+}
+
+/// An optional 3x3 matrix as its rows `[[m11, m12, m13], ...]` (`null` for none).
+pub(crate) fn optional_mat3<S: Serializer>(m: &Option<Mat3>, s: S) -> Result<S::Ok, S::Error> {
+    m.as_ref().map(|m| m.m).serialize(s)
 }
 
 /// `{xx, yy, zz, xy, xz, yz}`.

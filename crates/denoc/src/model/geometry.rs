@@ -166,17 +166,17 @@ impl Geometry {
     /// Every number is finite and the origin's rotation is a rotation (orthonormal,
     /// determinant +1, to 1e-9).
     pub fn is_valid(&self) -> bool {
-        let r = &self.origin.rotation;
-        let rtr = r.tr_mul_mat(r);
-        let identity: Mat3 = Mat3::identity();
-        let orthonormal = (0..3).all(|i| (0..3).all(|j| (rtr.m[i][j] - identity.m[i][j]).abs() < 1e-9));
-        let det = r.col(0).dot(&r.col(1).cross(&r.col(2)));
-        self.shape.is_finite()
-            && r.is_finite()
-            && self.origin.translation.is_finite()
-            && orthonormal
-            && (det - 1.0).abs() < 1e-9
+        self.shape.is_finite() && self.origin.translation.is_finite() && is_rotation(&self.origin.rotation)
     }
+}
+
+/// `r` is a rotation: finite, orthonormal and of determinant +1, to 1e-9.
+pub(crate) fn is_rotation(r: &Mat3) -> bool {
+    let rtr = r.tr_mul_mat(r);
+    let identity: Mat3 = Mat3::identity();
+    let orthonormal = (0..3).all(|i| (0..3).all(|j| (rtr.m[i][j] - identity.m[i][j]).abs() < 1e-9));
+    let det = r.col(0).dot(&r.col(1).cross(&r.col(2)));
+    r.is_finite() && orthonormal && (det - 1.0).abs() < 1e-9
 }
 
 #[cfg(test)]

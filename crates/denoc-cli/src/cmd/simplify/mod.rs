@@ -1,6 +1,7 @@
 //! `denoc simplify MODEL --target LIST [--joints LIST] [--lump RANGE [--lump-at Q]]
 //! [--link K:WHAT ...] [--com-box ...] [--com-ellipsoid ...] [--max-added-mass ...]
-//! [--weight K:W ...] [--counter-masses-only | --free] [--envelope K:... ...] [--envelope-radius F]
+//! [--weight K:W ...] [--counter-masses-only | --free] [--envelope geometry] [--envelope K:... ...]
+//! [--envelope-radius F]
 //! [--material M] [--shape S] [--samples N] [--seed N] [--out FILE] [--bom FILE.csv] [--json]`.
 //!
 //! Joints and links are numbered from 1 on the command line and from 0 in the library.
@@ -8,7 +9,7 @@
 use crate::MODEL_HELP;
 use anyhow::bail;
 pub(super) use denoc::design::simplify::options::options_text;
-use denoc::design::simplify::options::EnvelopeArg;
+use denoc::design::simplify::options::EnvelopeOption;
 use denoc::design::simplify::options::SimplifyOptions;
 use denoc::design::{simplify, Material, PartShape, SimplifyReport, SimplifyRequest, SimplifyTarget};
 use denoc::model::{toml_format, urdf};
@@ -87,13 +88,17 @@ pub struct SimplifyArgs {
     /// inertias (material may be removed); without it such a design is only offered
     #[arg(long)]
     free: bool,
-    /// Where material may be added to link K (repeatable, the last for a link wins; m,
-    /// compiled link frame): K:capsule,R (the default capsule with radius R),
-    /// K:capsule,FX,FY,FZ,TX,TY,TZ,R (around the segment F-T) or K:box,XLO,XHI,YLO,YHI,ZLO,ZHI.
-    /// The default capsule goes around the link's segment (joint origin to the next joint
-    /// origin, or to the mass centre for the last link)
-    #[arg(long, value_name = "K:KIND,...", value_parser = envelope_arg, allow_hyphen_values = true)]
-    envelope: Vec<PerLink<EnvelopeArg>>,
+    /// Where material may be added (repeatable). `geometry`: every link's envelope from its
+    /// URDF collision (or visual) geometry — the link's largest box, cylinder, sphere or
+    /// capsule, or a mesh's bounding box (STL, OBJ; found relative to the URDF, package://
+    /// from its folder upwards), the default capsule for a link without geometry or an
+    /// unreadable mesh (with a warning). Per link (m, compiled link frame; these win over
+    /// geometry, the last for a link wins): K:capsule,R (the default capsule with radius R),
+    /// K:capsule,FX,FY,FZ,TX,TY,TZ,R (around the segment F-T), K:cylinder,FX,FY,FZ,TX,TY,TZ,R
+    /// or K:box,XLO,XHI,YLO,YHI,ZLO,ZHI. The default capsule goes around the link's segment
+    /// (joint origin to the next joint origin, or to the mass centre for the last link)
+    #[arg(long, value_name = "geometry|K:KIND,...", value_parser = envelope_option, allow_hyphen_values = true)]
+    envelope: Vec<EnvelopeOption>,
     /// Capsule envelopes around every link's segment with radius F times the arm's length
     /// scale (F > 0, e.g. 0.1) instead of the default spheres about each joint origin of
     /// radius 1.5 max(link size, arm length scale)
@@ -194,6 +199,9 @@ pub fn run(robot: &Robot, args: &SimplifyArgs) -> anyhow::Result<bool> {
     let urdf_out = args.out.as_deref().map(out_format).transpose()?;
     let request = request(robot, args)?;
     let report = simplify(robot, &request).map_err(flagged)?;
+    for w in report.envelope_sources.iter().flat_map(|s| &s.warnings) {
+        crate::warning::print(format_args!("warning: {w}"));
+    }
     let mut written = None;
     if let (Some(path), Some(is_urdf), Some(new)) = (args.out.as_deref(), urdf_out, report.robot()) {
         let text = match (is_urdf, report.design()) {
@@ -230,6 +238,7 @@ pub fn run(robot: &Robot, args: &SimplifyArgs) -> anyhow::Result<bool> {
 fn flag_of(what: &str) -> Option<&'static str> {
     Some(match what {
         "envelope radius" => "--envelope-radius",
+        "envelope source" => "--envelope",
         "tolerance" => "--tolerance",
         "pareto" => "--pareto",
         w if w.starts_with("envelope of link") => "--envelope",

@@ -183,11 +183,28 @@ fn alternative_text(robot: &Robot, model: &str, r: &SimplifyReport, a: &Alternat
     s
 }
 
-/// The envelopes the design kept its parts in.
-fn envelope_text(d: &Redesign) -> String {
+/// The envelopes the design kept its parts in, with what each was made from under
+/// `--envelope geometry`.
+fn envelope_text(r: &SimplifyReport, d: &Redesign) -> String {
     let mut s = "\nenvelopes (where material may be added; compiled link frames):\n".to_string();
     for (k, e) in d.envelopes.iter().enumerate() {
         s += &format!("  link {}: {e}\n", k + 1);
+        if let Some(source) = r.envelope_sources.get(k) {
+            s += &format!("    from {}\n", source.from);
+        }
+    }
+    s
+}
+
+/// What the envelopes were made from under `--envelope geometry` (an infeasible target: no
+/// envelope table).
+fn envelope_sources_text(r: &SimplifyReport) -> String {
+    if r.envelope_sources.is_empty() {
+        return String::new();
+    }
+    let mut s = "envelopes from the geometry:\n".to_string();
+    for source in &r.envelope_sources {
+        s += &format!("  link {}: {}\n", source.link + 1, source.from);
     }
     s
 }
@@ -239,6 +256,7 @@ pub(super) fn render(
         if r.reasons().iter().any(|x| matches!(x, Reason::HeldByBounds { envelope: true, .. })) {
             s += "  (--envelope-radius F or --envelope K:... set where material may be added)\n";
         }
+        s += &envelope_sources_text(r);
         for a in r.alternatives() {
             s += &alternative_text(robot, model, r, a);
         }
@@ -279,7 +297,7 @@ pub(super) fn render(
             sym_text(&c.inertia[1])
         );
     }
-    s += &envelope_text(d);
+    s += &envelope_text(r, d);
     s += &bom_text(d);
     let g = &d.gim;
     s += &if r.target.gim == GimTarget::Any {

@@ -134,6 +134,7 @@ pub fn simplify(robot: &Robot, request: &SimplifyRequest) -> Result<SimplifyRepo
     };
     let scope = Scope::new(&work, &request::targeted_joints(&work, request)?, Some(request))?;
     request::check_rules(&work, request)?;
+    let envelope_sources = super::geometry::sources(&work, request)?;
     let parallel_axes: Vec<(usize, usize)> = crate::analysis::parallel_axes(&work)?
         .iter()
         .map(|p| (p.joints[0], p.joints[1]))
@@ -153,6 +154,7 @@ pub fn simplify(robot: &Robot, request: &SimplifyRequest) -> Result<SimplifyRepo
         lump: request.lump.clone(),
         parallel_axes,
         solver_log: search.log,
+        envelope_sources,
         outcome,
     })
 }
@@ -399,7 +401,7 @@ fn envelope_growth(
 }
 
 /// Every link's envelope on the arm the target is posed on: the one given for it, else the
-/// default capsule of radius `envelope_radius · L`.
+/// one made from its geometry when asked ([`super::geometry`]), else the default.
 pub(super) fn envelopes(work: &Robot, request: &SimplifyRequest) -> Vec<Envelope> {
     let mut out = match request.envelope_radius {
         Some(relative) => Envelope::defaults(work, relative),
@@ -416,6 +418,9 @@ pub(super) fn envelopes(work: &Robot, request: &SimplifyRequest) -> Vec<Envelope
                 .collect()
         }
     };
+    if let Some(from_geometry) = super::geometry::requested(work, request) {
+        out = from_geometry;
+    }
     for (k, e) in &request.envelopes {
         if let Some(slot) = out.get_mut(*k) {
             *slot = e.clone();

@@ -6,7 +6,7 @@ use super::reasons::{joined, Reason};
 use super::request::{Lump, SimplifyTarget};
 use super::verify::Verification;
 use crate::design::serialize::{one_based, optional_rows, sym3, vec3};
-use crate::design::{Envelope, Material, Part, Price};
+use crate::design::{Envelope, EnvelopeSource, Material, Part, Price};
 use crate::model::urdf;
 use crate::spatial::{Sym3, Vec3};
 use crate::{Error, Result, Robot};
@@ -217,6 +217,11 @@ pub struct SimplifyReport {
     pub parallel_axes: Vec<(usize, usize)>,
     /// The solver's account of each run, for people.
     pub solver_log: Vec<String>,
+    /// Where each link's envelope came from when the request asked for the links' geometry
+    /// ([`SimplifyRequest::envelope_geometry`](super::SimplifyRequest::envelope_geometry),
+    /// links of the arm the target is posed on, with the warnings of meshes not read);
+    /// empty otherwise.
+    pub envelope_sources: Vec<EnvelopeSource>,
     /// Feasible (the design) or infeasible (reasons and alternatives).
     pub outcome: Outcome,
 }
@@ -362,6 +367,7 @@ impl Serialize for SimplifyReport {
             changes: &'a [LinkChange],
             parts: Vec<&'a Part>,
             envelopes: Vec<ShownEnvelope<'a>>,
+            envelope_sources: &'a [EnvelopeSource],
             frame: &'static str,
             material: Option<Material>,
             price: Option<&'a Price>,
@@ -395,6 +401,7 @@ impl Serialize for SimplifyReport {
             envelopes: d.map_or(vec![], |d| {
                 d.envelopes.iter().enumerate().map(|(k, e)| ShownEnvelope { link: k, envelope: e }).collect()
             }),
+            envelope_sources: &self.envelope_sources,
             frame: "compiled link frames (origin on the joint axis, z along it; denoc info)",
             material: d.map(|d| d.material),
             price: d.map(|d| &d.price),

@@ -239,8 +239,14 @@ pub struct SimplifyRequest {
     /// arm's length scale); `Some(F)` for capsules around the links' segments of radius `F · L`
     /// ([`crate::design::envelope`]; [`crate::design::DEFAULT_ENVELOPE_RADIUS`] is the suggested F).
     pub envelope_radius: Option<f64>,
+    /// Every link's envelope made from its collision (or visual) geometry instead of the
+    /// default ([`crate::design::geometry`]: the largest solid of the link; the default
+    /// capsule of radius `envelope_radius · L`, or [`crate::design::DEFAULT_ENVELOPE_RADIUS`]`
+    /// · L`, for a link without geometry or whose mesh is not read). A model without any
+    /// geometry is refused. Off by default.
+    pub envelope_geometry: bool,
     /// Envelopes given per link (0-based link, envelope in its compiled frame), replacing the
-    /// default capsule; the last one given for a link counts.
+    /// default capsule (or the geometry's); the last one given for a link counts.
     pub envelopes: Vec<(usize, Envelope)>,
     /// Material of the counterweights (default steel).
     pub material: Material,
@@ -277,6 +283,7 @@ impl SimplifyRequest {
             samples: 1000,
             seed: 1,
             envelope_radius: None,
+            envelope_geometry: false,
             envelopes: Vec::new(),
             material: Material::Steel,
             shape: PartShape::Block,
@@ -512,24 +519,31 @@ pub(super) fn apply_rule(link: &mut LinkOptions, rule: &LinkRule) {
     }
 }
 
-/// An envelope given for link `k` (0-based): finite, a positive radius, a box with lower ≤ upper.
+/// An envelope given for link `k` (0-based): finite, a positive radius, a cylinder of some
+/// length, a box with lower < upper and a rotation that is one.
 fn check_envelope(k: usize, e: &Envelope) -> Result<()> {
     let bad = |value: String, reason: &str| {
         Err(Error::InvalidOption { what: format!("envelope of link {}", k + 1), value, reason: reason.into() })
     };
     match e {
-        Envelope::Capsule { from, to, radius } => {
+        Envelope::Capsule { from, to, radius } | Envelope::Cylinder { from, to, radius } => {
             if !(from.is_finite() && to.is_finite()) {
                 return bad(format!("{e}"), "the segment's ends must be finite");
             }
             if !(*radius > 0.0 && radius.is_finite()) {
                 return bad(format!("radius {radius} m"), "must be positive and finite");
             }
+            if matches!(e, Envelope::Cylinder { .. }) && from == to {
+                return bad(format!("{e}"), "a cylinder's ends must differ (a sphere is a capsule with equal ends)");
+            }
         }
-        Envelope::Box { min, max } => {
+        Envelope::Box { min, max, rotation } => {
             let (lo, hi) = (min.to_array(), max.to_array());
             if !(min.is_finite() && max.is_finite() && (0..3).all(|i| lo[i] < hi[i])) {
                 return bad(format!("{e}"), "the bounds must be finite with lower < upper on every axis");
+            }
+            if rotation.as_ref().is_some_and(|r| !crate::model::geometry::is_rotation(r)) {
+                return bad(format!("{e}"), "the box's rotation must be orthonormal with determinant 1");
             }
         }
     }

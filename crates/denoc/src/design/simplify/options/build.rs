@@ -2,7 +2,7 @@
 //! [`SimplifyRequest`]; [`options_text`], the flags of an alternative's request.
 
 use super::super::request::{AlternativeRequest, LinkRule, Lump, SimplifyRequest, SimplifyTarget};
-use super::{ElementList, EnvelopeArg, Freedom, JointList, LumpAt, LumpRange, MaxAddedMass, PerLink};
+use super::{ElementList, EnvelopeArg, EnvelopeOption, Freedom, JointList, LumpAt, LumpRange, MaxAddedMass, PerLink};
 use crate::design::{ComEllipsoid, Envelope, Material, PartShape};
 use crate::{Error, Robot};
 use std::collections::BTreeMap;
@@ -56,8 +56,8 @@ pub struct SimplifyOptions {
     /// Capsule envelopes of this radius relative to the arm's length scale, instead of the
     /// default spheres ([`SimplifyRequest::envelope_radius`]).
     pub envelope_radius: Option<f64>,
-    /// Envelopes per link.
-    pub envelope: Vec<PerLink<EnvelopeArg>>,
+    /// Envelopes: every link's from its geometry, and per link (which win).
+    pub envelope: Vec<EnvelopeOption>,
     /// The counterweights' material.
     pub material: Material,
     /// The counterweights' shape.
@@ -157,7 +157,11 @@ impl SimplifyOptions {
         req.material = self.material;
         req.shape = self.shape;
         req.tolerance = self.tolerance;
-        for e in &self.envelope {
+        req.envelope_geometry = self.envelope.iter().any(|e| matches!(e, EnvelopeOption::Geometry));
+        for e in self.envelope.iter().filter_map(|e| match e {
+            EnvelopeOption::Link(e) => Some(e),
+            EnvelopeOption::Geometry => None,
+        }) {
             if e.link > posed {
                 return Err(refuse(
                     "envelope",

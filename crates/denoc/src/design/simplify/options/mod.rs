@@ -230,7 +230,8 @@ pub fn com_ellipsoid_arg(text: &str) -> Result<PerLink<[f64; 6]>, String> {
 }
 
 /// A link's envelope, `K:capsule,R` (the default capsule of link K with radius R, m),
-/// `K:capsule,FX,FY,FZ,TX,TY,TZ,R` (the segment from F to T, radius R) or
+/// `K:capsule,FX,FY,FZ,TX,TY,TZ,R` (the segment from F to T, radius R),
+/// `K:cylinder,FX,FY,FZ,TX,TY,TZ,R` (the solid cylinder around it) or
 /// `K:box,XLO,XHI,YLO,YHI,ZLO,ZHI` (m, compiled link frame). A capsule with only a radius is
 /// completed by [`SimplifyOptions::request`], which knows the arm.
 ///
@@ -238,7 +239,7 @@ pub fn com_ellipsoid_arg(text: &str) -> Result<PerLink<[f64; 6]>, String> {
 /// use denoc::design::simplify::options::{envelope_arg, EnvelopeArg};
 /// let e = envelope_arg("2:capsule,0.04").unwrap();
 /// assert_eq!((e.link, e.value), (2, EnvelopeArg::Radius(0.04)));
-/// assert!(envelope_arg("2:sphere,1").unwrap_err().contains("capsule or box"));
+/// assert!(envelope_arg("2:sphere,1").unwrap_err().contains("capsule, cylinder or box"));
 /// ```
 pub fn envelope_arg(text: &str) -> Result<PerLink<EnvelopeArg>, String> {
     let (link, rest) = link_and(text, "2:capsule,0.05")?;
@@ -257,13 +258,57 @@ pub fn envelope_arg(text: &str) -> Result<PerLink<EnvelopeArg>, String> {
                 })
             }
         }
+        "cylinder" => {
+            let v = numbers(numbers_text, 7, "FX,FY,FZ,TX,TY,TZ,R (m)")?;
+            let (from, to) = (Vec3::new(v[0], v[1], v[2]), Vec3::new(v[3], v[4], v[5]));
+            EnvelopeArg::Given(Envelope::Cylinder { from, to, radius: v[6] })
+        }
         "box" => {
             let v = numbers(numbers_text, 6, "XLO,XHI,YLO,YHI,ZLO,ZHI (m)")?;
-            EnvelopeArg::Given(Envelope::Box { min: Vec3::new(v[0], v[2], v[4]), max: Vec3::new(v[1], v[3], v[5]) })
+            let (min, max) = (Vec3::new(v[0], v[2], v[4]), Vec3::new(v[1], v[3], v[5]));
+            EnvelopeArg::Given(Envelope::Box { min, max, rotation: None })
         }
-        other => return Err(format!("'{other}': the envelope is a capsule or box (e.g. 2:capsule,0.05)")),
+        other => {
+            return Err(format!(
+                "'{other}': the envelope is a capsule, cylinder or box (e.g. 2:capsule,0.05), or geometry for \
+                 every link"
+            ))
+        }
     };
     Ok(PerLink { link, value, text: text.to_string() })
+}
+
+/// The argument of `--envelope` (repeatable): `geometry`, every link's envelope from its
+/// collision or visual geometry ([`crate::design::geometry`]), or one link's envelope
+/// ([`envelope_arg`]), which wins over the geometry for that link.
+#[derive(Clone, Debug)]
+pub enum EnvelopeOption {
+    /// Every link's envelope from its geometry.
+    Geometry,
+    /// One link's envelope.
+    Link(PerLink<EnvelopeArg>),
+}
+
+/// `geometry`, or a link's envelope as [`envelope_arg`] reads it.
+///
+/// ```
+/// use denoc::design::simplify::options::{envelope_option, EnvelopeOption};
+/// assert!(matches!(envelope_option(" geometry "), Ok(EnvelopeOption::Geometry)));
+/// assert!(matches!(envelope_option("3:box,0,0.1,0,0.1,0,0.1"), Ok(EnvelopeOption::Link(e)) if e.link == 3));
+/// assert!(envelope_option("geometri").unwrap_err().contains("geometry"));
+/// ```
+pub fn envelope_option(text: &str) -> Result<EnvelopeOption, String> {
+    if text.trim() == "geometry" {
+        return Ok(EnvelopeOption::Geometry);
+    }
+    if !text.contains(':') {
+        return Err(format!(
+            "'{}': write geometry (every link's envelope from its collision or visual geometry) or a link's \
+             envelope, e.g. 2:capsule,0.05",
+            crate::text::truncated(text.trim(), 40)
+        ));
+    }
+    envelope_arg(text).map(EnvelopeOption::Link)
 }
 
 /// An envelope option's value: a radius for the link's default capsule, or a whole envelope.

@@ -4,17 +4,18 @@
 //! price table.
 
 mod common;
+#[path = "support/inside.rs"]
+mod inside;
 
 use common::{general_link2, spatial_2r};
 use denoc::design::{
-    simplify, Envelope, Material, Part, PartShape, PseudoInertia, Reason, Redesign, SimplifyRequest, SimplifyTarget,
-    Solid,
+    simplify, Envelope, Material, PartShape, PseudoInertia, Reason, Redesign, SimplifyRequest, SimplifyTarget,
 };
 use denoc::dynamics::{self, Workspace};
 use denoc::model::{self, urdf};
 use denoc::spatial::Vec3;
 use denoc::Robot;
-use nalgebra::{DMatrix, Vector3};
+use nalgebra::DMatrix;
 use rand::{Rng, SeedableRng};
 
 fn gim_at(robot: &Robot, q: &[f64]) -> DMatrix<f64> {
@@ -27,57 +28,12 @@ fn design(robot: &Robot, request: &SimplifyRequest) -> Redesign {
     report.design().unwrap().clone()
 }
 
-/// The corners of a block, or of the 16-gon prism around a cylinder, computed here from the
-/// part's own numbers (not by `Part::hull`).
-fn corners(p: &Part) -> Vec<Vector3<f64>> {
-    let r = p.rotation();
-    let (u, v, w) = (r.col(0), r.col(1), r.col(2));
-    let na = |x: &Vec3| Vector3::new(x.x, x.y, x.z);
-    let (c, u, v, w) = (na(&p.position), na(&u), na(&v), na(&w));
-    let mut out = Vec::new();
-    match p.solid {
-        Solid::Block { size: [a, b, e], .. } => {
-            for i in 0..8 {
-                let s = |bit: usize, len: f64| if i & bit == 0 { -0.5 * len } else { 0.5 * len };
-                out.push(c + u * s(1, a) + v * s(2, b) + w * s(4, e));
-            }
-        }
-        Solid::Cylinder { radius, length } => {
-            let rc = radius / (std::f64::consts::PI / 16.0).cos();
-            for i in 0..16 {
-                let phi = i as f64 * std::f64::consts::PI / 8.0;
-                for end in [-0.5, 0.5] {
-                    out.push(c + u * (end * length) + (v * phi.cos() + w * phi.sin()) * rc);
-                }
-            }
-        }
-    }
-    out
-}
-
 /// Every part inside its link's envelope (the distance to a capsule's segment or the box
-/// bounds, at every corner), and the parts' pseudo-inertias adding up to the change of each
+/// bounds, at every corner: `support/inside.rs`), and the parts' pseudo-inertias adding up to the change of each
 /// link (relative 1e-12).
 fn assert_parts_inside_and_exact(original: &Robot, d: &Redesign) {
-    for p in d.parts() {
-        for x in corners(p) {
-            let inside = match &d.envelopes[p.link] {
-                Envelope::Capsule { from, to, radius } => {
-                    let (a, b) = (Vector3::new(from.x, from.y, from.z), Vector3::new(to.x, to.y, to.z));
-                    let dir = b - a;
-                    let t = if dir.norm_squared() > 0.0 {
-                        ((x - a).dot(&dir) / dir.norm_squared()).clamp(0.0, 1.0)
-                    } else {
-                        0.0
-                    };
-                    (x - a - dir * t).norm() <= radius + 1e-12
-                }
-                Envelope::Box { min, max } => {
-                    (0..3).all(|i| x[i] >= min.to_array()[i] - 1e-12 && x[i] <= max.to_array()[i] + 1e-12)
-                }
-            };
-            assert!(inside, "{}: part {p} sticks out of {} at {x:?}", original.name(), d.envelopes[p.link]);
-        }
+    if let Some((part, x)) = inside::outside(d.parts(), &d.envelopes) {
+        panic!("{}: part {part} sticks out at {x:?}", original.name());
     }
     for (k, c) in d.changes.iter().enumerate().take(d.envelopes.len()) {
         let before = PseudoInertia::from_spatial(&original.spatial_inertias()[k]);

@@ -352,7 +352,8 @@ impl std::fmt::Display for Envelope {
             }
             Envelope::Box { min, max, rotation: None } => write!(f, "box from {} to {} m", p(min), p(max)),
             Envelope::Box { min, max, rotation: Some(r) } => {
-                let [roll, pitch, yaw] = r.to_rpy();
+                // no "-0.0000": angles that print as zero are zero
+                let [roll, pitch, yaw] = r.to_rpy().map(|a| if a.abs() < 5e-5 { 0.0 } else { a });
                 write!(f, "box from {} to {} m along axes at rpy ({roll:.4}, {pitch:.4}, {yaw:.4}) rad", p(min), p(max))
             }
             Envelope::Cylinder { from, to, radius } => {
@@ -427,6 +428,86 @@ mod tests {
         let j = PseudoInertia::point_mass(2.0, &p);
         let expected = 2.0 * (1.0 - d.dot(&(s * d)));
         assert!(((j.matrix() * e.q_matrix()).trace() - expected).abs() < 1e-12);
+    }
+
+    /// Points on the surface of an ellipsoid (40 × 20 directions).
+    fn surface(e: &Ellipsoid) -> Vec<Vec3> {
+        let mut out = Vec::new();
+        for i in 0..40 {
+            for j in 0..=20 {
+                let (th, ph) = (i as f64 * std::f64::consts::TAU / 40.0, j as f64 * std::f64::consts::PI / 20.0);
+                let local = Vector3::new(
+                    e.semi_axes[0] * ph.sin() * th.cos(),
+                    e.semi_axes[1] * ph.sin() * th.sin(),
+                    e.semi_axes[2] * ph.cos(),
+                );
+                let x = na(&e.centre) + e.axes * local;
+                out.push(Vec3::new(x.x, x.y, x.z));
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn the_cylinder_holds_its_inscribed_ellipsoid_and_its_excess_is_exact() {
+        let (from, to) = (Vec3::new(0.1, -0.2, 0.3), Vec3::new(0.5, 0.2, 0.1));
+        let cylinder = Envelope::Cylinder { from: from.clone(), to: to.clone(), radius: 0.05 };
+        let e = cylinder.inscribed_ellipsoid();
+        let half = 0.5 * (&to - &from).norm();
+        assert!((e.semi_axes[0] - half).abs() < 1e-15 && e.semi_axes[1] == 0.05 && e.semi_axes[2] == 0.05);
+        assert!(surface(&e).iter().all(|x| cylinder.excess(x) < 1e-12));
+        // the ends' centres are on it, a point just past an end face or the side is outside,
+        // and the rim of an end face (outside the capsule's ellipsoid) is inside
+        assert!(cylinder.excess(&from).abs() < 1e-15 && cylinder.excess(&to).abs() < 1e-15);
+        let u = (&to - &from).scale(&(0.5 / half));
+        let (v, _) = orthonormal_complement(&na(&u));
+        let v = Vec3::new(v.x, v.y, v.z);
+        assert!((cylinder.excess(&(&to + &u.scale(&0.01))) - 0.01).abs() < 1e-12);
+        let mid = (&from + &to).scale(&0.5);
+        assert!((cylinder.excess(&(&mid + &v.scale(&0.07))) - 0.02).abs() < 1e-12);
+        assert!(cylinder.excess(&(&to + &v.scale(&0.0499))) < 0.0);
+        // grown about its centre: length and radius
+        let Envelope::Cylinder { from: f2, radius: r2, .. } = cylinder.grown(2.0) else { panic!() };
+        assert!((&f2 - &(&mid - &u.scale(&(2.0 * half)))).max_abs() < 1e-15 && r2 == 0.1);
+        assert!((cylinder.volume() - std::f64::consts::PI * 0.05 * 0.05 * 2.0 * half).abs() < 1e-15);
+    }
+
+    #[test]
+    fn a_turned_box_holds_its_ellipsoid_and_knows_its_corners() {
+        let r = Mat3::from_rpy(0.3, -0.5, 1.1);
+        let (min, max) = (Vec3::new(-0.1, 0.0, -0.05), Vec3::new(0.3, 0.1, 0.05));
+        let turned = Envelope::oriented_box(&r, &min, &max);
+        assert!(matches!(turned, Envelope::Box { rotation: Some(_), .. }));
+        let e = turned.inscribed_ellipsoid();
+        assert!(surface(&e).iter().all(|x| turned.excess(x) < 1e-12));
+        // every corner R y is on its surface; just outside along an edge is outside
+        for corner in 0..8 {
+            let pick = |bit: usize, a: f64, b: f64| if corner & bit == 0 { a } else { b };
+            let y = Vec3::new(pick(1, min.x, max.x), pick(2, min.y, max.y), pick(4, min.z, max.z));
+            assert!(turned.excess(&r.mul_vec(&y)).abs() < 1e-15);
+        }
+        let beyond = r.mul_vec(&Vec3::new(0.31, 0.05, 0.0));
+        assert!((turned.excess(&beyond) - 0.01).abs() < 1e-12);
+        // the same box in the link frame's axes would not hold that corner
+        let aligned = Envelope::Box { min: min.clone(), max: max.clone(), rotation: None };
+        assert!(aligned.excess(&r.mul_vec(&max)) > 0.0);
+        // grown about its centre, in its own axes
+        let Envelope::Box { min: lo, rotation, .. } = turned.grown(3.0) else { panic!() };
+        assert_eq!(rotation, Some(r));
+        assert!((&lo - &Vec3::new(-0.5, -0.1, -0.15)).max_abs() < 1e-15);
+    }
+
+    #[test]
+    fn a_box_serializes_its_rotation_only_when_turned() {
+        let aligned = Envelope::Box { min: Vec3::zero(), max: Vec3::new(1.0, 1.0, 1.0), rotation: None };
+        let j = serde_json::to_value(&aligned).unwrap();
+        assert_eq!(j, serde_json::json!({"kind": "box", "min": [0.0, 0.0, 0.0], "max": [1.0, 1.0, 1.0]}));
+        let turned = Envelope::oriented_box(&Mat3::rot_z(0.6, 0.8), &Vec3::zero(), &Vec3::new(1.0, 1.0, 1.0));
+        let j = serde_json::to_value(&turned).unwrap();
+        assert_eq!(j["rotation"], serde_json::json!([[0.6, -0.8, 0.0], [0.8, 0.6, 0.0], [0.0, 0.0, 1.0]]));
+        assert!(turned.to_string().contains("rpy (0.0000, 0.0000, 0.9273) rad"), "{turned}");
+        let c = Envelope::Cylinder { from: Vec3::zero(), to: Vec3::unit_z(), radius: 0.5 };
+        assert_eq!(serde_json::to_value(&c).unwrap()["kind"], "cylinder");
     }
 
     #[test]

@@ -222,3 +222,157 @@ fn why(e: &Error) -> String {
         other => other.to_string(),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::design::{build_parts, Material, PartShape, PseudoInertia};
+    use crate::model::Element;
+    use crate::spatial::{Mat3, Sym3};
+    use nalgebra::{Matrix3, Vector3};
+
+    fn placed(shape: Shape, rpy: [f64; 3], xyz: [f64; 3]) -> Geometry {
+        let origin = TwistPropagation::new(Mat3::from_rpy(rpy[0], rpy[1], rpy[2]), Vec3::from_array(xyz));
+        Geometry { shape, origin, element: Element::Collision, link: "l".into() }
+    }
+
+    /// `x` (link frame) inside the element's solid, from the shape's own numbers: the point
+    /// in the element frame, `y = Rᵀ (x − c)`, against the shape (slack 1e-12 m).
+    fn inside_shape(g: &Geometry, x: &Vec3) -> bool {
+        let y = g.origin.rotation.tr_mul_vec(&(x - &g.origin.translation));
+        let tol = 1e-12;
+        let radial = y.x.hypot(y.y);
+        match &g.shape {
+            Shape::Box(s) => (0..3).all(|i| y.to_array()[i].abs() <= 0.5 * s[i] + tol),
+            Shape::Cylinder { radius, length } => y.z.abs() <= 0.5 * length + tol && radial <= radius + tol,
+            Shape::Sphere { radius } => y.norm() <= radius + tol,
+            Shape::Capsule { radius, length } => {
+                let dz = (y.z.abs() - 0.5 * length).max(0.0);
+                radial.hypot(dz) <= radius + tol
+            }
+            Shape::Mesh { .. } => unreachable!("meshes are checked against their box"),
+        }
+    }
+
+    /// Points on the inscribed ellipsoid's surface.
+    fn ellipsoid_points(e: &Envelope) -> Vec<Vec3> {
+        let el = e.inscribed_ellipsoid();
+        let mut out = Vec::new();
+        for i in 0..24 {
+            for j in 0..=12 {
+                let (th, ph) = (i as f64 * std::f64::consts::TAU / 24.0, j as f64 * std::f64::consts::PI / 12.0);
+                let local = Vector3::new(
+                    el.semi_axes[0] * ph.sin() * th.cos(),
+                    el.semi_axes[1] * ph.sin() * th.sin(),
+                    el.semi_axes[2] * ph.cos(),
+                );
+                let x = Vector3::new(el.centre.x, el.centre.y, el.centre.z) + el.axes * local;
+                out.push(Vec3::new(x.x, x.y, x.z));
+            }
+        }
+        out
+    }
+
+    /// A tungsten body of 20 g at the inscribed ellipsoid's centre, spread as a solid
+    /// ellipsoid of half its semi-axes, built as parts of `shape`.
+    fn parts_in(e: &Envelope, shape: PartShape) -> Vec<crate::design::Part> {
+        let el = e.inscribed_ellipsoid();
+        let m = 0.02;
+        // second moments m (a/2)²/5 along the axes; inertia tr(Σ) 1 − Σ
+        let sigma = el.axes
+            * Matrix3::from_diagonal(&Vector3::from(el.semi_axes.map(|a| m * (0.5 * a).powi(2) / 5.0)))
+            * el.axes.transpose();
+        let i = Matrix3::identity() * sigma.trace() - sigma;
+        let inertia = Sym3::new(i[(0, 0)], i[(1, 1)], i[(2, 2)], i[(0, 1)], i[(0, 2)], i[(1, 2)]);
+        let added = PseudoInertia::from_mass_com(m, &el.centre, &inertia);
+        let parts = build_parts(0, &added, Material::Tungsten, shape, e, 1.0).expect("parts in the middle of the envelope");
+        assert_eq!(parts.len(), 2);
+        parts
+    }
+
+    #[test]
+    fn each_primitive_becomes_its_own_region() {
+        let shapes = [
+            (Shape::Box([0.3, 0.1, 0.05]), [0.3, -0.4, 1.2]),
+            (Shape::Box([0.3, 0.1, 0.05]), [0.0, std::f64::consts::FRAC_PI_2, 0.0]),
+            (Shape::Cylinder { radius: 0.04, length: 0.35 }, [0.2, 0.9, -0.3]),
+            (Shape::Sphere { radius: 0.08 }, [0.0, 0.0, 0.0]),
+            (Shape::Capsule { radius: 0.03, length: 0.2 }, [-1.0, 0.2, 0.5]),
+        ];
+        for (shape, rpy) in shapes {
+            let g = placed(shape.clone(), rpy, [0.1, -0.05, 0.2]);
+            let (e, from) = candidate(&g, "test.urdf").unwrap().unwrap();
+            assert!(from.contains("collision") && from.contains("'l'"), "{from}");
+            // the region is the shape: same volume, its inscribed ellipsoid inside the shape
+            let v = shape.volume().unwrap();
+            assert!((e.volume() - v).abs() < 1e-12 * v, "{shape}: {} against {v}", e.volume());
+            for x in ellipsoid_points(&e) {
+                assert!(inside_shape(&g, &x), "{shape}: ellipsoid point {x:?} of {e} outside");
+            }
+            // and parts built in the envelope lie in the shape
+            for part_shape in [PartShape::Block, PartShape::Cylinder] {
+                for p in parts_in(&e, part_shape) {
+                    assert!(p.hull().iter().all(|x| inside_shape(&g, x)), "{shape}: part {p} outside");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_quarter_turned_box_is_axis_aligned_and_a_sphere_a_point_capsule() {
+        let g = placed(Shape::Box([0.3, 0.1, 0.05]), [0.0, 0.0, std::f64::consts::FRAC_PI_2], [1.0, 0.0, 0.0]);
+        let (e, _) = candidate(&g, "t.urdf").unwrap().unwrap();
+        assert_eq!(e, Envelope::Box { min: Vec3::new(0.95, -0.15, -0.025), max: Vec3::new(1.05, 0.15, 0.025), rotation: None });
+        let g = placed(Shape::Sphere { radius: 0.1 }, [0.3, 0.0, 0.0], [0.0, 0.2, 0.0]);
+        let (e, _) = candidate(&g, "t.urdf").unwrap().unwrap();
+        assert_eq!(e, Envelope::Capsule { from: Vec3::new(0.0, 0.2, 0.0), to: Vec3::new(0.0, 0.2, 0.0), radius: 0.1 });
+    }
+
+    #[test]
+    fn the_largest_element_wins_and_unusable_ones_are_skipped() {
+        let default = Envelope::Capsule { from: Vec3::zero(), to: Vec3::new(0.5, 0.0, 0.0), radius: 0.01 };
+        let small = placed(Shape::Box([0.1, 0.1, 0.1]), [0.0; 3], [0.0; 3]);
+        let big = placed(Shape::Sphere { radius: 0.2 }, [0.0; 3], [0.3, 0.0, 0.0]);
+        let flat = placed(Shape::Box([1.0, 1.0, 0.0]), [0.0; 3], [0.0; 3]);
+        let mut nan = big.clone();
+        nan.shape = Shape::Sphere { radius: f64::NAN };
+        let (e, from, warnings) = link_envelope(&[small.clone(), big, flat.clone(), nan], "t.urdf", default.clone());
+        assert!(matches!(e, Envelope::Capsule { radius: 0.2, .. }) && from.contains("sphere") && warnings.is_empty());
+        let (e, from, _) = link_envelope(&[], "t.urdf", default.clone());
+        assert_eq!(e, default);
+        assert!(from.contains("no collision or visual geometry"), "{from}");
+        let (e, from, _) = link_envelope(&[flat], "t.urdf", default.clone());
+        assert!(e == default && from.contains("no element"), "{from}");
+        // a mesh that is not found stands as the default capsule, which a smaller box beats
+        let mesh = placed(Shape::Mesh { filename: "missing.stl".into(), scale: [1.0; 3] }, [0.0; 3], [0.0; 3]);
+        let (e, from, warnings) = link_envelope(&[mesh.clone(), small], "/nowhere/t.urdf", default.clone());
+        assert!(matches!(e, Envelope::Box { .. }) && from.contains("box"), "{from}");
+        assert!(warnings[0].contains("collision mesh 'missing.stl' of 'l' not read") && warnings[0].contains("looked for"));
+        let (e, from, _) = link_envelope(&[mesh], "/nowhere/t.urdf", default.clone());
+        assert!(e == default && from.contains("not read"), "{from}");
+    }
+
+    #[test]
+    fn a_mesh_gives_its_scaled_bounding_box_in_its_frame() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("m.obj"), "v -0.1 0 0\nv 0.2 0.05 0.01\nv 0 -0.05 0.03\n").unwrap();
+        let source = dir.path().join("arm.urdf");
+        let mesh = Shape::Mesh { filename: "m.obj".into(), scale: [2.0, 1.0, -1.0] };
+        let g = placed(mesh, [0.0, 0.0, 0.0], [0.0, 0.0, 1.0]);
+        let (e, from) = candidate(&g, source.to_str().unwrap()).unwrap().unwrap();
+        assert!(from.starts_with("the bounding box of the collision mesh 'm.obj'"), "{from}");
+        let expected = Envelope::Box { min: Vec3::new(-0.2, -0.05, 0.97), max: Vec3::new(0.4, 0.05, 1.0), rotation: None };
+        let (Envelope::Box { min, max, .. }, Envelope::Box { min: emin, max: emax, .. }) = (&e, &expected) else { panic!() };
+        assert!((min - emin).max_abs() < 1e-15 && (max - emax).max_abs() < 1e-15, "{e}");
+        // turned with the element's origin
+        let turned = placed(g.shape.clone(), [0.4, 0.1, 0.0], [0.0, 0.0, 1.0]);
+        let (e, _) = candidate(&turned, source.to_str().unwrap()).unwrap().unwrap();
+        assert!(matches!(e, Envelope::Box { rotation: Some(_), .. }));
+        let corner = turned.origin.point_to_parent(&Vec3::new(0.4, 0.05, -0.03));
+        assert!(e.excess(&corner).abs() < 1e-12);
+        // a flat mesh has no volume
+        std::fs::write(dir.path().join("flat.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\n").unwrap();
+        let flat = placed(Shape::Mesh { filename: "flat.obj".into(), scale: [1.0; 3] }, [0.0; 3], [0.0; 3]);
+        assert_eq!(candidate(&flat, source.to_str().unwrap()), Ok(None));
+    }
+}

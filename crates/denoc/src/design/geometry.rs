@@ -147,7 +147,8 @@ fn link_envelope(geometry: &[Geometry], source: &str, default: Envelope) -> (Env
             Ok(Some((e, from))) => offer(e, from),
             Ok(None) => {}
             Err(why) => {
-                warnings.push(format!("{} {} of '{}' not read ({why}): the default capsule stands for it", g.element, g.shape, g.link));
+                let (element, shape, link) = (g.element, &g.shape, &g.link);
+                warnings.push(format!("{element} {shape} of '{link}' not read: {why}; the default capsule stands for it"));
                 let from = format!("the default capsule, for the {} {} of '{}', not read", g.element, g.shape, g.link);
                 offer(default.clone(), from);
             }

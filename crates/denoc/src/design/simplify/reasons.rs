@@ -80,9 +80,9 @@ pub enum Reason {
     EnvelopesTooSmall {
         /// The links whose envelopes hold the design (0-based, named).
         links: Vec<NamedLink>,
-        /// The smallest factor on every envelope's cross-section (capsule radius, box about
-        /// its centre) that makes the target feasible, to 5 %; `None` when none up to
-        /// [`super::MAX_ENVELOPE_GROWTH`] does.
+        /// The smallest factor on every envelope's cross-section (capsule radius; box and
+        /// cylinder about their centres) that makes the target feasible, to 5 %; `None` when
+        /// none up to [`super::MAX_ENVELOPE_GROWTH`] does.
         growth: Option<f64>,
     },
     /// The targeted elements that still vary at the nearest realizable design (row ≥ column).

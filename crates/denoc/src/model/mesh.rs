@@ -77,7 +77,10 @@ pub fn resolve(filename: &str, source: &str) -> Result<PathBuf> {
         let parent = Path::new(source).parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
         Some(std::fs::canonicalize(parent).unwrap_or_else(|_| parent.to_path_buf()))
     };
-    let no_folder = || not_found(format!("{source} is a bundled model: its mesh files are not shipped with denoc"));
+    let no_folder = || {
+        let name = source.trim_start_matches("bundled:");
+        not_found(format!("the mesh files of the bundled model '{name}' are not shipped with denoc (load its URDF from a folder that has them)"))
+    };
     if let Some(rest) = filename.strip_prefix("package://") {
         let (package, rest) = rest.split_once('/').unwrap_or((rest, ""));
         let rest = rest.trim_start_matches('/');

@@ -195,7 +195,9 @@ enum Command {
                       constant,balanced are accepted. Partial targets: --joints for a block of joints, --lump for \
                       the proximal joints with the distal links locked as one rigid payload. Per link: what may \
                       change (--link), mass-centre box or ellipsoid, largest added mass, cost weight. First only \
-                      counter-masses are added (solid parts inside each link's envelope); if that fails, mass centres and inertias \
+                      counter-masses are added (solid parts inside each link's envelope: by default a sphere \
+                      about its joint, --envelope-radius capsules, --envelope geometry the link's largest URDF \
+                      collision solid or mesh bounding box); if that fails, mass centres and inertias \
                       may move as the link rules allow. The result is verified at random configurations and from \
                       its exact Fourier coefficients, and printed with the change per link, the counter-masses, \
                       the constant GIM and its U D U^T factors. An impossible target is explained (parallel \
@@ -206,7 +208,8 @@ enum Command {
                       See docs/design.md.",
         after_help = "Examples:\n  denoc simplify saha2006-fig3 --target constant --out fig3-simple.toml\n  \
                       denoc simplify puma560 --target constant --lump 4-6\n  \
-                      denoc simplify saha2006-fig3 --target constant,balanced --link 1:fixed"
+                      denoc simplify saha2006-fig3 --target constant,balanced --link 1:fixed\n  \
+                      denoc simplify my_arm.urdf --target constant --envelope geometry --envelope 3:capsule,0.1"
     )]
     Simplify(cmd::simplify::SimplifyArgs),
 }

@@ -41,7 +41,8 @@ fn boxed_arm(dir: &std::path::Path) -> std::path::PathBuf {
 fn envelopes_come_from_the_collision_boxes_and_a_given_one_wins() {
     let dir = tempfile::tempdir().unwrap();
     let urdf = boxed_arm(dir.path());
-    let run = denoc(["simplify", arg(&urdf), "--target", "constant", "--envelope", "geometry", "--json"]).expect_code(0);
+    let run =
+        denoc(["simplify", arg(&urdf), "--target", "constant", "--envelope", "geometry", "--json"]).expect_code(0);
     let j = run.json();
     let near = |v: &serde_json::Value, x: [f64; 3]| (0..3).all(|i| (v[i].as_f64().unwrap() - x[i]).abs() < 1e-15);
     let e = &j["envelopes"][0];
@@ -53,7 +54,12 @@ fn envelopes_come_from_the_collision_boxes_and_a_given_one_wins() {
     let warning = sources[1]["warnings"][0].as_str().unwrap();
     assert!(warning.starts_with("link 2 ('l2'): collision mesh 'meshes/gone.stl' of 'l2' not read"), "{warning}");
     // the warning on stderr, once, unless -q
-    assert_eq!(run.stderr.matches("warning: link 2 ('l2'): collision mesh 'meshes/gone.stl'").count(), 1, "{}", run.stderr);
+    assert_eq!(
+        run.stderr.matches("warning: link 2 ('l2'): collision mesh 'meshes/gone.stl'").count(),
+        1,
+        "{}",
+        run.stderr
+    );
     // every part inside its box (blocks: every corner)
     for p in j["parts"].as_array().unwrap() {
         let e = &j["envelopes"][p["link"].as_u64().unwrap() as usize - 1];
@@ -62,7 +68,10 @@ fn envelopes_come_from_the_collision_boxes_and_a_given_one_wins() {
         for i in 0..3 {
             let c = p["position"][i].as_f64().unwrap();
             // a sphere around the block holds its corners: inside the box means inside the envelope
-            assert!(c - reach >= e["min"][i].as_f64().unwrap() - 1e-9 && c + reach <= e["max"][i].as_f64().unwrap() + 1e-9, "{p}");
+            assert!(
+                c - reach >= e["min"][i].as_f64().unwrap() - 1e-9 && c + reach <= e["max"][i].as_f64().unwrap() + 1e-9,
+                "{p}"
+            );
         }
     }
     assert!(!j["parts"].as_array().unwrap().is_empty());
@@ -71,9 +80,19 @@ fn envelopes_come_from_the_collision_boxes_and_a_given_one_wins() {
     assert!(text.stdout.contains("link 2: box from (-0.6000, -0.2000, -0.2000) to (1.0000, 0.2000, 0.2000) m\n    from the collision box of 'l2'"), "{}", text.stdout);
     // a given envelope wins over the geometry, in either order
     for order in [["geometry", "1:capsule,0.3"], ["1:capsule,0.3", "geometry"]] {
-        let j = denoc(["simplify", arg(&urdf), "--target", "constant", "--envelope", order[0], "--envelope", order[1], "--json"])
-            .expect_code(0)
-            .json();
+        let j = denoc([
+            "simplify",
+            arg(&urdf),
+            "--target",
+            "constant",
+            "--envelope",
+            order[0],
+            "--envelope",
+            order[1],
+            "--json",
+        ])
+        .expect_code(0)
+        .json();
         assert_eq!(j["envelopes"][0]["kind"], "capsule");
         assert!(j["envelope_sources"][0]["from"].as_str().unwrap().starts_with("given for the link"));
     }
@@ -82,7 +101,13 @@ fn envelopes_come_from_the_collision_boxes_and_a_given_one_wins() {
 #[test]
 fn a_model_without_geometry_or_a_misspelt_source_exits_2() {
     let run = denoc(["simplify", "saha2006-fig3", "--target", "constant", "--envelope", "geometry"]).expect_code(2);
-    assert!(run.stderr.contains("--envelope = geometry: model 'saha2006-fig3' (bundled:saha2006-fig3) has no collision or visual geometry"), "{}", run.stderr);
+    assert!(
+        run.stderr.contains(
+            "--envelope = geometry: model 'saha2006-fig3' (bundled:saha2006-fig3) has no collision or visual geometry"
+        ),
+        "{}",
+        run.stderr
+    );
     assert!(run.stdout.is_empty());
     let run = denoc(["simplify", "planar-2r", "--target", "constant", "--envelope", "geometri"]).expect_code(2);
     assert!(run.stderr.contains("write geometry"), "{}", run.stderr);

@@ -253,7 +253,11 @@ fn malformed_options_exit_2_naming_the_flag_and_write_nothing() {
         ),
         ("planar-2r", &["--target", "constant", "--envelope-radius", "nan"], &["--envelope-radius = NaN"]),
         ("planar-2r", &["--target", "constant", "--envelope-radius", "x"], &["--envelope-radius", "'x'"]),
-        ("planar-2r", &["--target", "constant", "--envelope", "2:sphere,1"], &["--envelope", "capsule, cylinder or box"]),
+        (
+            "planar-2r",
+            &["--target", "constant", "--envelope", "2:sphere,1"],
+            &["--envelope", "capsule, cylinder or box"],
+        ),
         (
             "planar-2r",
             &["--target", "constant", "--envelope", "3:capsule,0.1"],

@@ -59,9 +59,13 @@ pub struct Design {
 /// * ``counter_masses_only`` (the default behaviour, said explicitly), ``free`` (accept moving
 ///   mass centres and inertias when counter-masses alone fail), ``samples`` (random
 ///   configurations of the verification, 1 to 1000000), ``seed``.
-/// * ``envelope``: where material may be added per link, ``"K:capsule,R"``,
-///   ``"K:capsule,FX,FY,FZ,TX,TY,TZ,R"``, ``"K:box,XLO,XHI,YLO,YHI,ZLO,ZHI"``, ``{K: "capsule,R"}``
-///   or a list; ``envelope_radius``: capsules of that radius relative to the arm's length
+/// * ``envelope``: where material may be added: ``"geometry"`` (every link's envelope from its
+///   URDF collision or visual geometry — its largest box, cylinder, sphere or capsule, or a
+///   mesh's bounding box; the default capsule for a link without geometry or whose mesh is
+///   not read, with a warning in ``envelope_sources``), and per link, which wins,
+///   ``"K:capsule,R"``, ``"K:capsule,FX,FY,FZ,TX,TY,TZ,R"``, ``"K:cylinder,FX,FY,FZ,TX,TY,TZ,R"``,
+///   ``"K:box,XLO,XHI,YLO,YHI,ZLO,ZHI"``, ``{K: "capsule,R"}`` or a list of these (``["geometry",
+///   "2:capsule,0.1"]``); ``envelope_radius``: capsules of that radius relative to the arm's length
 ///   scale around every link instead of the default spheres; ``material`` (``"steel"`` when
 ///   ``None``, ``"tungsten"``, ``"brass"``, ``"aluminium"``, ``"lead"``) and ``shape``
 ///   (``"block"`` when ``None``, ``"cylinder"``) of the counterweights; ``tolerance``: a
@@ -135,6 +139,7 @@ pub fn simplify<'py>(
 fn kwarg_of(what: &str) -> Option<&'static str> {
     Some(match what {
         "envelope radius" => "envelope_radius",
+        "envelope source" => "envelope",
         "tolerance" => "tolerance",
         w if w.starts_with("envelope of link") => "envelope",
         "verification samples" => "samples",
@@ -371,6 +376,23 @@ impl Design {
     #[getter]
     fn mode<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         self.dict(py)?.get_item("mode")
+    }
+
+    /// Each link's envelope (of the arm the target is posed on; empty when infeasible): a list
+    /// of dicts with ``link`` (1-based) and ``kind`` ``"capsule"`` (``from``, ``to``, ``radius``),
+    /// ``"box"`` (``min``, ``max``, and ``rotation``, its rows, for a turned box) or
+    /// ``"cylinder"`` (``from``, ``to``, ``radius``), compiled link frames, m.
+    #[getter]
+    fn envelopes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.dict(py)?.get_item("envelopes")
+    }
+
+    /// Where each envelope came from with ``envelope="geometry"`` (empty otherwise): a list of
+    /// dicts with ``link`` (1-based), ``from`` (e.g. ``"the collision box of 'forearm'"``) and
+    /// ``warnings`` (the link's meshes that could not be read, and why).
+    #[getter]
+    fn envelope_sources<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.dict(py)?.get_item("envelope_sources")
     }
 
     /// The solver's account of each run, for people (a list of lines).

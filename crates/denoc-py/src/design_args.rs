@@ -98,7 +98,7 @@ impl<'py> Kwargs<'py> {
             weight: each("weight", &self.weight, opts::weight_arg)?,
             counter_masses_only: self.counter_masses_only,
             free: self.free,
-            envelope: each("envelope", &self.envelope, opts::envelope_arg)?,
+            envelope: each("envelope", &self.envelope, opts::envelope_option)?,
             envelope_radius: self.envelope_radius,
             material: parsed("material", self.material.as_deref().unwrap_or("steel"), opts::material_arg)?,
             shape: parsed("shape", self.shape.as_deref().unwrap_or("block"), opts::shape_arg)?,

@@ -20,6 +20,14 @@ fn triple(v: [f64; 3]) -> String {
 /// design, or the reason and the alternatives of an infeasible target.
 pub fn text(r: &SimplifyReport) -> String {
     let head = format!("simplify {} --target {}", r.model, r.target);
+    // the meshes `envelope="geometry"` could not read
+    let warnings: String =
+        r.envelope_sources.iter().flat_map(|s| &s.warnings).map(|w| format!("warning: {w}\n")).collect();
+    format!("{}{warnings}", outcome(r, &head))
+}
+
+/// The outcome part of [`text`].
+fn outcome(r: &SimplifyReport, head: &str) -> String {
     let Some(d) = r.design() else {
         let mut s = format!("{head}: INFEASIBLE\nreason: {}\n", r.reason().unwrap_or_default());
         for a in r.alternatives() {

@@ -67,7 +67,8 @@ fn fixture(dir: &Path, grow: f64) -> PathBuf {
     std::fs::create_dir_all(dir.join("meshes")).unwrap();
     std::fs::write(dir.join("meshes/tool.stl"), box_stl()).unwrap();
     let ([bx, by, bz], [cx, _, _], yaw) = BOX;
-    let ([bx, by, bz], r_cylinder, l_cylinder, r_sphere) = ([bx * grow, by * grow, bz * grow], 0.05 * grow, 0.4 * grow, 0.12 * grow);
+    let ([bx, by, bz], r_cylinder, l_cylinder, r_sphere) =
+        ([bx * grow, by * grow, bz * grow], 0.05 * grow, 0.4 * grow, 0.12 * grow);
     let urdf = format!(
         "<robot name=\"geometry-arm\"><link name=\"base\"/>\
          {j1}<link name=\"box_link\">{i1}<collision><origin xyz=\"{cx} 0 0\" rpy=\"0 0 {yaw}\"/>\
@@ -125,7 +126,7 @@ fn the_loader_keeps_each_links_geometry_in_its_compiled_frame() {
     assert_eq!(kinds[2], [(Element::Visual, "sphere_link")]); // no collision element: the visual one
     assert_eq!(kinds[3], [(Element::Collision, "mesh_link")]); // the visual box is not kept
     assert_eq!(kinds[4], [(Element::Collision, "lost_link"), (Element::Collision, "flange")]); // welded
-    // each element's origin, placed in the base frame by the compiled frames, is where the URDF puts it
+                                                                                               // each element's origin, placed in the base frame by the compiled frames, is where the URDF puts it
     let expected = [[0.15, 0.0, 0.0], [0.2, 0.0, 0.0], [0.1, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]];
     for k in 0..5 {
         let at = frames[k].point_to_parent(&robot.links()[k].geometry[0].origin.translation);
@@ -141,7 +142,10 @@ fn the_loader_keeps_each_links_geometry_in_its_compiled_frame() {
     // locking joints 4-5 carries their elements onto link 3, where they are at q = 0
     let lumped = robot.lumped(3, &[0.0, 0.0]).unwrap();
     let g = &lumped.links()[2].geometry;
-    assert_eq!(g.iter().map(|g| g.link.as_str()).collect::<Vec<_>>(), ["sphere_link", "mesh_link", "lost_link", "flange"]);
+    assert_eq!(
+        g.iter().map(|g| g.link.as_str()).collect::<Vec<_>>(),
+        ["sphere_link", "mesh_link", "lost_link", "flange"]
+    );
     let flange = frames[2].point_to_parent(&g[3].origin.translation);
     assert!(close(&flange, &[1.09, 0.0, 0.1]), "{flange:?}");
     // a TOML model has none
@@ -170,7 +174,10 @@ fn each_link_gets_the_envelope_of_its_geometry() {
     let Envelope::Cylinder { from, to, radius } = &g.envelopes[1] else { panic!("{}", g.envelopes[1]) };
     let ends = [frames[1].point_to_parent(from), frames[1].point_to_parent(to)];
     let (a, b) = ([0.3, 0.0, 0.1], [0.7, 0.0, 0.1]);
-    assert!(*radius == 0.05 && ((close(&ends[0], &a) && close(&ends[1], &b)) || (close(&ends[0], &b) && close(&ends[1], &a))));
+    assert!(
+        *radius == 0.05
+            && ((close(&ends[0], &a) && close(&ends[1], &b)) || (close(&ends[0], &b) && close(&ends[1], &a)))
+    );
     // the sphere: a capsule with equal ends at its centre
     let Envelope::Capsule { from, to, radius } = &g.envelopes[2] else { panic!() };
     assert!(from == to && *radius == 0.12 && close(&frames[2].point_to_parent(from), &[0.8, 0.0, 0.1]));

@@ -148,7 +148,8 @@ fn link_envelope(geometry: &[Geometry], source: &str, default: Envelope) -> (Env
             Ok(None) => {}
             Err(why) => {
                 let (element, shape, link) = (g.element, &g.shape, &g.link);
-                warnings.push(format!("{element} {shape} of '{link}' not read: {why}; the default capsule stands for it"));
+                warnings
+                    .push(format!("{element} {shape} of '{link}' not read: {why}; the default capsule stands for it"));
                 let from = format!("the default capsule, for the {} {} of '{}', not read", g.element, g.shape, g.link);
                 offer(default.clone(), from);
             }
@@ -156,7 +157,9 @@ fn link_envelope(geometry: &[Geometry], source: &str, default: Envelope) -> (Env
     }
     match best {
         Some((e, from, _)) => (e, from, warnings),
-        None if geometry.is_empty() => (default, "the default capsule: the link has no collision or visual geometry".into(), warnings),
+        None if geometry.is_empty() => {
+            (default, "the default capsule: the link has no collision or visual geometry".into(), warnings)
+        }
         None => (default, "the default capsule: no element of the link's geometry has a volume".into(), warnings),
     }
 }
@@ -286,7 +289,8 @@ mod tests {
         let i = Matrix3::identity() * sigma.trace() - sigma;
         let inertia = Sym3::new(i[(0, 0)], i[(1, 1)], i[(2, 2)], i[(0, 1)], i[(0, 2)], i[(1, 2)]);
         let added = PseudoInertia::from_mass_com(m, &el.centre, &inertia);
-        let parts = build_parts(0, &added, Material::Tungsten, shape, e, 1.0).expect("parts in the middle of the envelope");
+        let parts =
+            build_parts(0, &added, Material::Tungsten, shape, e, 1.0).expect("parts in the middle of the envelope");
         assert_eq!(parts.len(), 2);
         parts
     }
@@ -323,7 +327,10 @@ mod tests {
     fn a_quarter_turned_box_is_axis_aligned_and_a_sphere_a_point_capsule() {
         let g = placed(Shape::Box([0.3, 0.1, 0.05]), [0.0, 0.0, std::f64::consts::FRAC_PI_2], [1.0, 0.0, 0.0]);
         let (e, _) = candidate(&g, "t.urdf").unwrap().unwrap();
-        assert_eq!(e, Envelope::Box { min: Vec3::new(0.95, -0.15, -0.025), max: Vec3::new(1.05, 0.15, 0.025), rotation: None });
+        assert_eq!(
+            e,
+            Envelope::Box { min: Vec3::new(0.95, -0.15, -0.025), max: Vec3::new(1.05, 0.15, 0.025), rotation: None }
+        );
         let g = placed(Shape::Sphere { radius: 0.1 }, [0.3, 0.0, 0.0], [0.0, 0.2, 0.0]);
         let (e, _) = candidate(&g, "t.urdf").unwrap().unwrap();
         assert_eq!(e, Envelope::Capsule { from: Vec3::new(0.0, 0.2, 0.0), to: Vec3::new(0.0, 0.2, 0.0), radius: 0.1 });
@@ -348,7 +355,9 @@ mod tests {
         let mesh = placed(Shape::Mesh { filename: "missing.stl".into(), scale: [1.0; 3] }, [0.0; 3], [0.0; 3]);
         let (e, from, warnings) = link_envelope(&[mesh.clone(), small], "/nowhere/t.urdf", default.clone());
         assert!(matches!(e, Envelope::Box { .. }) && from.contains("box"), "{from}");
-        assert!(warnings[0].contains("collision mesh 'missing.stl' of 'l' not read") && warnings[0].contains("looked for"));
+        assert!(
+            warnings[0].contains("collision mesh 'missing.stl' of 'l' not read") && warnings[0].contains("looked for")
+        );
         let (e, from, _) = link_envelope(&[mesh], "/nowhere/t.urdf", default.clone());
         assert!(e == default && from.contains("not read"), "{from}");
     }
@@ -362,8 +371,11 @@ mod tests {
         let g = placed(mesh, [0.0, 0.0, 0.0], [0.0, 0.0, 1.0]);
         let (e, from) = candidate(&g, source.to_str().unwrap()).unwrap().unwrap();
         assert!(from.starts_with("the bounding box of the collision mesh 'm.obj'"), "{from}");
-        let expected = Envelope::Box { min: Vec3::new(-0.2, -0.05, 0.97), max: Vec3::new(0.4, 0.05, 1.0), rotation: None };
-        let (Envelope::Box { min, max, .. }, Envelope::Box { min: emin, max: emax, .. }) = (&e, &expected) else { panic!() };
+        let expected =
+            Envelope::Box { min: Vec3::new(-0.2, -0.05, 0.97), max: Vec3::new(0.4, 0.05, 1.0), rotation: None };
+        let (Envelope::Box { min, max, .. }, Envelope::Box { min: emin, max: emax, .. }) = (&e, &expected) else {
+            panic!()
+        };
         assert!((min - emin).max_abs() < 1e-15 && (max - emax).max_abs() < 1e-15, "{e}");
         // turned with the element's origin
         let turned = placed(g.shape.clone(), [0.4, 0.1, 0.0], [0.0, 0.0, 1.0]);

@@ -252,7 +252,9 @@ fn stl(bytes: &[u8], b: &mut Bounds) -> std::result::Result<(), Refusal> {
         (None, _) => Err((None, format!("truncated: {len} bytes, shorter than the 84-byte header of a binary STL"))),
         (Some(c), Some(size)) => Err((
             None,
-            format!("truncated: the binary STL header announces {c} triangles ({size} bytes), the file has {len} bytes"),
+            format!(
+                "truncated: the binary STL header announces {c} triangles ({size} bytes), the file has {len} bytes"
+            ),
         )),
         (Some(_), None) => Err((None, "not an STL".into())),
     }
@@ -269,7 +271,8 @@ fn binary_stl(bytes: &[u8], count: u64, b: &mut Bounds) -> std::result::Result<(
             let [Some(x), Some(y), Some(z)] = xyz else {
                 return Err((None, format!("truncated in triangle {}", t + 1)));
             };
-            b.add([f64::from(x), f64::from(y), f64::from(z)]).map_err(|m| (None, format!("triangle {}: {m}", t + 1)))?;
+            b.add([f64::from(x), f64::from(y), f64::from(z)])
+                .map_err(|m| (None, format!("triangle {}: {m}", t + 1)))?;
         }
     }
     Ok(())

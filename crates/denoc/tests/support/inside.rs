@@ -44,7 +44,8 @@ pub fn inside(envelope: &Envelope, x: &Vector3<f64>) -> bool {
     match envelope {
         Envelope::Capsule { from, to, radius } => {
             let (a, dir) = (na(from), na(to) - na(from));
-            let t = if dir.norm_squared() > 0.0 { ((x - a).dot(&dir) / dir.norm_squared()).clamp(0.0, 1.0) } else { 0.0 };
+            let t =
+                if dir.norm_squared() > 0.0 { ((x - a).dot(&dir) / dir.norm_squared()).clamp(0.0, 1.0) } else { 0.0 };
             (x - a - dir * t).norm() <= radius + tol
         }
         Envelope::Cylinder { from, to, radius } => {
@@ -66,7 +67,10 @@ pub fn inside(envelope: &Envelope, x: &Vector3<f64>) -> bool {
 }
 
 /// Every part lies inside the envelope of its link: (part, corner) of the first that does not.
-pub fn outside<'p>(parts: impl IntoIterator<Item = &'p Part>, envelopes: &[Envelope]) -> Option<(String, Vector3<f64>)> {
+pub fn outside<'p>(
+    parts: impl IntoIterator<Item = &'p Part>,
+    envelopes: &[Envelope],
+) -> Option<(String, Vector3<f64>)> {
     for p in parts {
         for x in corners(p) {
             if !inside(&envelopes[p.link], &x) {

@@ -23,6 +23,8 @@ pub fn assert_finite_spec(spec: &RobotSpec) {
         numbers.extend([i.inertia.xx, i.inertia.yy, i.inertia.zz, i.inertia.xy, i.inertia.xz, i.inertia.yz]);
     }
     assert!(numbers.iter().all(|v| v.is_finite()), "a non-finite mass property: {spec:?}");
+    // collision and visual elements: finite, with rotations for origins
+    assert!(spec.links.iter().flat_map(|l| &l.geometry).all(|g| g.is_valid()), "invalid link geometry: {spec:?}");
 }
 
 /// The geometry of a spec (gravity, joint placements and axes) is finite, and there is one

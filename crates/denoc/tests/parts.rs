@@ -13,7 +13,6 @@ use denoc::design::{
 };
 use denoc::dynamics::{self, Workspace};
 use denoc::model::{self, urdf};
-use denoc::spatial::Vec3;
 use denoc::Robot;
 use nalgebra::DMatrix;
 use rand::{Rng, SeedableRng};

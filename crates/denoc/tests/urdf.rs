@@ -595,7 +595,9 @@ fn export_then_import_keeps_the_dynamics() {
         assert_eq!(back.joint_names(), robot.joint_names());
         assert_eq!(back.base(), robot.base());
         for (x, y) in back.links().iter().zip(robot.links()) {
-            assert_eq!(x, y, "{file}: link numbers are exact");
+            assert_eq!((&x.name, &x.inertial), (&y.name, &y.inertial), "{file}: link numbers are exact");
+            // the writer does not carry the links' collision or visual geometry
+            assert!(x.geometry.is_empty() && !y.geometry.is_empty(), "{file}");
         }
         for (x, y) in back.joints().iter().zip(robot.joints()) {
             assert_eq!(x.placement.translation, y.placement.translation, "{file}: origins are exact");

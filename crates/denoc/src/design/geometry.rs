@@ -172,7 +172,8 @@ fn candidate(g: &Geometry, source: &str) -> std::result::Result<Option<(Envelope
     // a point along the element frame's z
     let along_z = |t: f64| c + &r.col(2).scale(&t);
     let region = match &g.shape {
-        _ if g.shape.volume().is_some_and(|v| !(v > 0.0)) => return Ok(None),
+        // (the numbers are finite: `link_envelope` passes valid elements only)
+        _ if g.shape.volume().is_some_and(|v| v <= 0.0) => return Ok(None),
         Shape::Box(size) => {
             let half = Vec3::from_array(size.map(|s| 0.5 * s));
             boxed(&g.origin, &half.scale(&-1.0), &half)

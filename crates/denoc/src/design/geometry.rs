@@ -27,8 +27,10 @@
 //! Envelopes given per link replace the geometry's.
 //!
 //! A model without any geometry (TOML, DH, or a URDF without collision and visual elements)
-//! is refused. Mesh files are read each time the envelopes are formed (at most
-//! [`crate::model::mesh::MAX_MESH_BYTES`] each).
+//! is refused. Mesh files are read each time the envelopes are formed, each distinct file
+//! once: at most [`crate::model::mesh::MAX_MESH_BYTES`] each, [`MAX_MESH_FILES`] files and
+//! [`MAX_MODEL_MESH_BYTES`] in all (the others count as not read), and at most
+//! [`MAX_WARNINGS`] warnings per link (the rest counted).
 
 use super::serialize::one_based;
 use super::{Envelope, DEFAULT_ENVELOPE_RADIUS};
@@ -36,6 +38,14 @@ use crate::model::{mesh, Geometry, Shape};
 use crate::spatial::{TwistPropagation, Vec3};
 use crate::{Error, Result, Robot};
 use serde::Serialize;
+use std::collections::HashMap;
+
+/// Most distinct mesh files looked up for one model's envelopes.
+pub const MAX_MESH_FILES: usize = 1000;
+/// Most bytes of mesh files read for one model's envelopes: 1 GiB.
+pub const MAX_MODEL_MESH_BYTES: u64 = 1 << 30;
+/// Most warnings of meshes not read listed per link; the rest are counted.
+pub const MAX_WARNINGS: usize = 10;
 
 /// Where one link's envelope came from under `--envelope geometry`.
 /// Serialized as `{link (1-based), from, warnings}`.
@@ -95,8 +105,9 @@ pub fn geometry_envelopes(robot: &Robot, relative: f64) -> Result<GeometryEnvelo
     }
     let defaults = Envelope::defaults(robot, relative);
     let (mut envelopes, mut sources) = (Vec::new(), Vec::new());
+    let mut meshes = Meshes::new(robot.source());
     for (k, (link, default)) in robot.links().iter().zip(defaults).enumerate() {
-        let (envelope, from, warnings) = link_envelope(&link.geometry, robot.source(), default);
+        let (envelope, from, warnings) = link_envelope(&link.geometry, &mut meshes, default);
         let name = crate::text::truncated(&link.name, 80);
         let warnings = warnings.into_iter().map(|w| format!("link {} ('{name}'): {w}", k + 1)).collect();
         envelopes.push(envelope);
@@ -133,7 +144,7 @@ pub(super) fn sources(work: &Robot, request: &super::SimplifyRequest) -> Result<
 
 /// One link's envelope from its elements: the largest candidate, or `default`; what it was
 /// made from; the warnings of meshes not read.
-fn link_envelope(geometry: &[Geometry], source: &str, default: Envelope) -> (Envelope, String, Vec<String>) {
+fn link_envelope(geometry: &[Geometry], meshes: &mut Meshes, default: Envelope) -> (Envelope, String, Vec<String>) {
     let mut warnings = Vec::new();
     let mut best: Option<(Envelope, String, f64)> = None;
     let mut offer = |e: Envelope, from: String| {
@@ -142,18 +153,30 @@ fn link_envelope(geometry: &[Geometry], source: &str, default: Envelope) -> (Env
             best = Some((e, from, v));
         }
     };
+    let mut unread = 0;
     for g in geometry.iter().filter(|g| g.is_valid()) {
-        match candidate(g, source) {
+        match candidate(g, meshes) {
             Ok(Some((e, from))) => offer(e, from),
             Ok(None) => {}
             Err(why) => {
                 let (element, shape, link) = (g.element, &g.shape, &g.link);
-                warnings
-                    .push(format!("{element} {shape} of '{link}' not read: {why}; the default capsule stands for it"));
-                let from = format!("the default capsule, for the {} {} of '{}', not read", g.element, g.shape, g.link);
-                offer(default.clone(), from);
+                unread += 1;
+                if unread <= MAX_WARNINGS {
+                    warnings.push(format!(
+                        "{element} {shape} of '{link}' not read: {why}; the default capsule stands for it"
+                    ));
+                }
+                if unread == 1 {
+                    offer(
+                        default.clone(),
+                        format!("the default capsule, for the {element} {shape} of '{link}', not read"),
+                    );
+                }
             }
         }
+    }
+    if unread > MAX_WARNINGS {
+        warnings.push(format!("and {} more meshes not read", unread - MAX_WARNINGS));
     }
     match best {
         Some((e, from, _)) => (e, from, warnings),
@@ -166,7 +189,7 @@ fn link_envelope(geometry: &[Geometry], source: &str, default: Envelope) -> (Env
 
 /// The region of one element (`None` without volume), what it is, or why its mesh was not
 /// read.
-fn candidate(g: &Geometry, source: &str) -> std::result::Result<Option<(Envelope, String)>, String> {
+fn candidate(g: &Geometry, meshes: &mut Meshes) -> std::result::Result<Option<(Envelope, String)>, String> {
     let what = format!("the {} {} of '{}'", g.element, kind(&g.shape), g.link);
     let (r, c) = (&g.origin.rotation, &g.origin.translation);
     // a point along the element frame's z
@@ -186,7 +209,7 @@ fn candidate(g: &Geometry, source: &str) -> std::result::Result<Option<(Envelope
             Envelope::Capsule { from: along_z(-0.5 * length), to: along_z(0.5 * length), radius: *radius }
         }
         Shape::Mesh { filename, scale } => {
-            let [lo, hi] = mesh::resolve(filename, source).and_then(|p| mesh::read_bounds(&p)).map_err(|e| why(&e))?;
+            let [lo, hi] = meshes.bounds(filename)?;
             // scaled along the mesh frame's axes (a negative factor mirrors)
             let scaled = |v: [f64; 3]| -> [f64; 3] { std::array::from_fn(|i| v[i] * scale[i]) };
             let (lo, hi) = (scaled(lo), scaled(hi));
@@ -217,6 +240,45 @@ fn kind(shape: &Shape) -> String {
         Shape::Sphere { .. } => "sphere".into(),
         Shape::Capsule { .. } => "capsule".into(),
         Shape::Mesh { .. } => shape.to_string(),
+    }
+}
+
+/// The bounding boxes of a model's mesh files, each distinct file name looked up and read
+/// once, within [`MAX_MESH_FILES`] and [`MAX_MODEL_MESH_BYTES`].
+struct Meshes<'s> {
+    /// The model's source, the folder names are found from.
+    source: &'s str,
+    /// Each file name looked up: its box, or why not.
+    seen: HashMap<String, std::result::Result<[[f64; 3]; 2], String>>,
+    /// Bytes that may still be read.
+    bytes_left: u64,
+}
+
+impl<'s> Meshes<'s> {
+    fn new(source: &'s str) -> Self {
+        Meshes { source, seen: HashMap::new(), bytes_left: MAX_MODEL_MESH_BYTES }
+    }
+    /// The box of the mesh file `filename`, or why it is not read.
+    fn bounds(&mut self, filename: &str) -> std::result::Result<[[f64; 3]; 2], String> {
+        if let Some(known) = self.seen.get(filename) {
+            return known.clone();
+        }
+        if self.seen.len() >= MAX_MESH_FILES {
+            return Err(format!("the model names more than {MAX_MESH_FILES} mesh files; the rest are not looked up"));
+        }
+        let read = self.read(filename);
+        self.seen.insert(filename.to_string(), read.clone());
+        read
+    }
+    fn read(&mut self, filename: &str) -> std::result::Result<[[f64; 3]; 2], String> {
+        let path = mesh::resolve(filename, self.source).map_err(|e| why(&e))?;
+        let size = std::fs::metadata(&path).map_or(0, |m| m.len());
+        if size > self.bytes_left {
+            let mib = MAX_MODEL_MESH_BYTES >> 20;
+            return Err(format!("{}: the model's mesh files would pass {mib} MiB read in all", path.display()));
+        }
+        self.bytes_left -= size.min(mesh::MAX_MESH_BYTES);
+        mesh::read_bounds(&path).map_err(|e| why(&e))
     }
 }
 
@@ -307,7 +369,7 @@ mod tests {
         ];
         for (shape, rpy) in shapes {
             let g = placed(shape.clone(), rpy, [0.1, -0.05, 0.2]);
-            let (e, from) = candidate(&g, "test.urdf").unwrap().unwrap();
+            let (e, from) = candidate(&g, &mut Meshes::new("test.urdf")).unwrap().unwrap();
             assert!(from.contains("collision") && from.contains("'l'"), "{from}");
             // the region is the shape: same volume, its inscribed ellipsoid inside the shape
             let v = shape.volume().unwrap();
@@ -327,13 +389,13 @@ mod tests {
     #[test]
     fn a_quarter_turned_box_is_axis_aligned_and_a_sphere_a_point_capsule() {
         let g = placed(Shape::Box([0.3, 0.1, 0.05]), [0.0, 0.0, std::f64::consts::FRAC_PI_2], [1.0, 0.0, 0.0]);
-        let (e, _) = candidate(&g, "t.urdf").unwrap().unwrap();
+        let (e, _) = candidate(&g, &mut Meshes::new("t.urdf")).unwrap().unwrap();
         assert_eq!(
             e,
             Envelope::Box { min: Vec3::new(0.95, -0.15, -0.025), max: Vec3::new(1.05, 0.15, 0.025), rotation: None }
         );
         let g = placed(Shape::Sphere { radius: 0.1 }, [0.3, 0.0, 0.0], [0.0, 0.2, 0.0]);
-        let (e, _) = candidate(&g, "t.urdf").unwrap().unwrap();
+        let (e, _) = candidate(&g, &mut Meshes::new("t.urdf")).unwrap().unwrap();
         assert_eq!(e, Envelope::Capsule { from: Vec3::new(0.0, 0.2, 0.0), to: Vec3::new(0.0, 0.2, 0.0), radius: 0.1 });
     }
 
@@ -345,22 +407,42 @@ mod tests {
         let flat = placed(Shape::Box([1.0, 1.0, 0.0]), [0.0; 3], [0.0; 3]);
         let mut nan = big.clone();
         nan.shape = Shape::Sphere { radius: f64::NAN };
-        let (e, from, warnings) = link_envelope(&[small.clone(), big, flat.clone(), nan], "t.urdf", default.clone());
+        let (e, from, warnings) =
+            link_envelope(&[small.clone(), big, flat.clone(), nan], &mut Meshes::new("t.urdf"), default.clone());
         assert!(matches!(e, Envelope::Capsule { radius: 0.2, .. }) && from.contains("sphere") && warnings.is_empty());
-        let (e, from, _) = link_envelope(&[], "t.urdf", default.clone());
+        let (e, from, _) = link_envelope(&[], &mut Meshes::new("t.urdf"), default.clone());
         assert_eq!(e, default);
         assert!(from.contains("no collision or visual geometry"), "{from}");
-        let (e, from, _) = link_envelope(&[flat], "t.urdf", default.clone());
+        let (e, from, _) = link_envelope(&[flat], &mut Meshes::new("t.urdf"), default.clone());
         assert!(e == default && from.contains("no element"), "{from}");
         // a mesh that is not found stands as the default capsule, which a smaller box beats
         let mesh = placed(Shape::Mesh { filename: "missing.stl".into(), scale: [1.0; 3] }, [0.0; 3], [0.0; 3]);
-        let (e, from, warnings) = link_envelope(&[mesh.clone(), small], "/nowhere/t.urdf", default.clone());
+        let (e, from, warnings) =
+            link_envelope(&[mesh.clone(), small], &mut Meshes::new("/nowhere/t.urdf"), default.clone());
         assert!(matches!(e, Envelope::Box { .. }) && from.contains("box"), "{from}");
         assert!(
             warnings[0].contains("collision mesh 'missing.stl' of 'l' not read") && warnings[0].contains("looked for")
         );
-        let (e, from, _) = link_envelope(&[mesh], "/nowhere/t.urdf", default.clone());
+        let (e, from, _) = link_envelope(&[mesh], &mut Meshes::new("/nowhere/t.urdf"), default.clone());
         assert!(e == default && from.contains("not read"), "{from}");
+    }
+
+    #[test]
+    fn many_missing_meshes_are_counted_and_bounded() {
+        let default = Envelope::Capsule { from: Vec3::zero(), to: Vec3::new(0.5, 0.0, 0.0), radius: 0.01 };
+        let mesh =
+            |i: usize| placed(Shape::Mesh { filename: format!("m{i}.stl"), scale: [1.0; 3] }, [0.0; 3], [0.0; 3]);
+        let many: Vec<Geometry> = (0..MAX_MESH_FILES + 15).map(mesh).collect();
+        let mut meshes = Meshes::new("/nowhere/t.urdf");
+        let (e, _, warnings) = link_envelope(&many, &mut meshes, default.clone());
+        assert_eq!(e, default);
+        assert_eq!(warnings.len(), MAX_WARNINGS + 1);
+        assert_eq!(warnings[MAX_WARNINGS], format!("and {} more meshes not read", MAX_MESH_FILES + 15 - MAX_WARNINGS));
+        // the files past the limit are not looked up
+        assert_eq!(meshes.seen.len(), MAX_MESH_FILES);
+        assert!(meshes.bounds("another.stl").unwrap_err().contains("more than 1000 mesh files"));
+        // a name seen before answers from what was found then, past the limit too
+        assert!(meshes.bounds("m3.stl").unwrap_err().contains("looked for"));
     }
 
     #[test]
@@ -370,7 +452,7 @@ mod tests {
         let source = dir.path().join("arm.urdf");
         let mesh = Shape::Mesh { filename: "m.obj".into(), scale: [2.0, 1.0, -1.0] };
         let g = placed(mesh, [0.0, 0.0, 0.0], [0.0, 0.0, 1.0]);
-        let (e, from) = candidate(&g, source.to_str().unwrap()).unwrap().unwrap();
+        let (e, from) = candidate(&g, &mut Meshes::new(source.to_str().unwrap())).unwrap().unwrap();
         assert!(from.starts_with("the bounding box of the collision mesh 'm.obj'"), "{from}");
         let expected =
             Envelope::Box { min: Vec3::new(-0.2, -0.05, 0.97), max: Vec3::new(0.4, 0.05, 1.0), rotation: None };
@@ -380,13 +462,13 @@ mod tests {
         assert!((min - emin).max_abs() < 1e-15 && (max - emax).max_abs() < 1e-15, "{e}");
         // turned with the element's origin
         let turned = placed(g.shape.clone(), [0.4, 0.1, 0.0], [0.0, 0.0, 1.0]);
-        let (e, _) = candidate(&turned, source.to_str().unwrap()).unwrap().unwrap();
+        let (e, _) = candidate(&turned, &mut Meshes::new(source.to_str().unwrap())).unwrap().unwrap();
         assert!(matches!(e, Envelope::Box { rotation: Some(_), .. }));
         let corner = turned.origin.point_to_parent(&Vec3::new(0.4, 0.05, -0.03));
         assert!(e.excess(&corner).abs() < 1e-12);
         // a flat mesh has no volume
         std::fs::write(dir.path().join("flat.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\n").unwrap();
         let flat = placed(Shape::Mesh { filename: "flat.obj".into(), scale: [1.0; 3] }, [0.0; 3], [0.0; 3]);
-        assert_eq!(candidate(&flat, source.to_str().unwrap()), Ok(None));
+        assert_eq!(candidate(&flat, &mut Meshes::new(source.to_str().unwrap())), Ok(None));
     }
 }

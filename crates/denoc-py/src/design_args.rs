@@ -28,6 +28,7 @@ pub struct Kwargs<'py> {
     pub material: Option<String>,
     pub shape: Option<String>,
     pub tolerance: Option<f64>,
+    pub objective: Option<String>,
     pub samples: i64,
     pub seed: i64,
 }
@@ -67,6 +68,7 @@ impl<'py> Kwargs<'py> {
         d.set_item("material", &self.material)?;
         d.set_item("shape", &self.shape)?;
         d.set_item("tolerance", self.tolerance)?;
+        d.set_item("objective", &self.objective)?;
         d.set_item("samples", self.samples)?;
         d.set_item("seed", self.seed)?;
         Ok(d)
@@ -98,11 +100,16 @@ impl<'py> Kwargs<'py> {
             weight: each("weight", &self.weight, opts::weight_arg)?,
             counter_masses_only: self.counter_masses_only,
             free: self.free,
-            envelope: each("envelope", &self.envelope, opts::envelope_arg)?,
+            envelope: each("envelope", &self.envelope, opts::envelope_option)?,
             envelope_radius: self.envelope_radius,
             material: parsed("material", self.material.as_deref().unwrap_or("steel"), opts::material_arg)?,
             shape: parsed("shape", self.shape.as_deref().unwrap_or("block"), opts::shape_arg)?,
             tolerance: self.tolerance,
+            objective: parsed(
+                "objective",
+                self.objective.as_deref().unwrap_or("mass"),
+                denoc::design::Objective::parse,
+            )?,
             samples,
             seed,
         };

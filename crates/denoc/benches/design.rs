@@ -11,12 +11,18 @@
 //! * `simplify_fig3_constant`: the paper's arm end to end (feasible, verified at 1000
 //!   configurations and from exact coefficients).
 //!
+//! * `pareto_iiwa` (group `pareto`): the trade-off curve of the whole 7-joint KUKA iiwa
+//!   (`simplify --pareto`, issue 10: 8 tolerances, near-constant targets on all 20 510 of its
+//!   GIM's non-constant Fourier coefficients as cutting planes), and `pareto_panda_lump_3_7`,
+//!   the Panda's with joints 3–7 locked as a payload.
+//!
 //! Run: `cargo bench -p denoc --bench design`; docs/benchmarks.md records the medians.
 
 #![allow(missing_docs)] // criterion_group! generates undocumented public items
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use denoc::analysis::{invariance_system, Target};
+use denoc::design::simplify::pareto;
 use denoc::design::{robot_parameters, simplify, solve, DesignProblem, SimplifyRequest, SimplifyTarget, SolverOptions};
 use denoc::model;
 use denoc::Robot;
@@ -66,5 +72,20 @@ fn bench_design(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench_design);
+/// The trade-off curves: seconds per run, so the fewest samples criterion takes.
+fn bench_pareto(c: &mut Criterion) {
+    let mut group = c.benchmark_group("pareto");
+    group.sample_size(10).warm_up_time(Duration::from_millis(1)).measurement_time(Duration::from_secs(20));
+    let request = SimplifyRequest::new(SimplifyTarget::CONSTANT);
+    let iiwa = model::bundled("iiwa").expect("bundled iiwa");
+    group.bench_function("pareto_iiwa", |b| b.iter(|| black_box(pareto(black_box(&iiwa), &request).expect("pareto"))));
+    let panda = model::bundled("panda").expect("bundled panda");
+    let lumped = SimplifyRequest { lump: Some(denoc::design::Lump { keep: 2, at: vec![0.0; 5] }), ..request.clone() };
+    group.bench_function("pareto_panda_lump_3_7", |b| {
+        b.iter(|| black_box(pareto(black_box(&panda), &lumped).expect("pareto")))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench_design, bench_pareto);
 criterion_main!(benches);

@@ -440,7 +440,7 @@ pub(super) fn lumped_alternative(
     // rules on the lumped links no longer apply (the payload is not redesigned)
     let links = request.links.iter().filter(|r| r.link < first).cloned().collect();
     let sub = SimplifyRequest { lump: Some(lump.clone()), joints, links, ..request.clone() };
-    let report = simplify(robot, &sub)?;
+    let report = super::simplify_with(robot, &sub, super::Explore::NoNearConstant)?;
     let result = match report.design() {
         Some(d) => {
             LumpedResult::Feasible { mode: d.mode, gim: d.gim.clone(), max_variation: d.verification.max_variation }

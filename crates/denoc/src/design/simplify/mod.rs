@@ -128,6 +128,21 @@ pub const RANK_TOLERANCE: f64 = 1e-10;
 /// assert!(new.links()[1].inertial.com.x.abs() < 1e-9);
 /// ```
 pub fn simplify(robot: &Robot, request: &SimplifyRequest) -> Result<SimplifyReport> {
+    simplify_with(robot, request, Explore::All)
+}
+
+/// Which alternatives an infeasible target searches: all of them (a request), or not the
+/// near-constant one (a request made on the way — the lumped alternative, a point of the
+/// trade-off curve — whose own alternatives are not shown; the near-constant search solves
+/// up to a dozen near-constant targets).
+#[derive(Clone, Copy, PartialEq)]
+pub(super) enum Explore {
+    All,
+    NoNearConstant,
+}
+
+/// [`simplify`] with the alternatives an infeasible target searches.
+pub(super) fn simplify_with(robot: &Robot, request: &SimplifyRequest, explore: Explore) -> Result<SimplifyReport> {
     request.check()?;
     let work = match &request.lump {
         Some(l) => robot.lumped(l.keep, &l.at)?,
@@ -145,7 +160,7 @@ pub fn simplify(robot: &Robot, request: &SimplifyRequest) -> Result<SimplifyRepo
     let search = search(&work, request, &scope, &original)?;
     let outcome = match search.found {
         Some((mode, design)) => feasible(robot, &work, &original, request, mode, design)?,
-        None => infeasible(robot, &work, &original, request, &scope, &parallel_axes, search.evidence)?,
+        None => infeasible(robot, &work, &original, request, &scope, &parallel_axes, search.evidence, explore)?,
     };
     Ok(SimplifyReport {
         model: robot.name().to_string(),
@@ -323,7 +338,7 @@ fn solve_mode(
     let rounds = if mode == DesignMode::GainOnly { PART_ROUNDS } else { 1 };
     for round in 0..rounds {
         let problem = design_problem(work, request, base.clone(), mode, envelopes, tuning);
-        let sol = solve(&problem, &request.solver)?;
+        let sol = solve_with_cost(&problem, &request.solver)?;
         let label = if round == 0 { mode.to_string() } else { format!("{mode}, round {}", round + 1) };
         log.push(format!("{label}: {}", sol.explain()));
         // a near-constant target's gain-only design is checked in full afterwards (parts
@@ -364,6 +379,22 @@ fn solve_mode(
     Ok(None)
 }
 
+/// The solve of a problem with an objective ([`DesignProblem::cost`]) in two steps: the
+/// nearest design first, whose solves converge fast or recognize an infeasible problem fast
+/// (a moved anchor can take the stopping rules many times longer to see it); then, when it
+/// is usable, the solve with the cost, kept when it is usable too.
+fn solve_with_cost(problem: &DesignProblem, options: &crate::design::SolverOptions) -> Result<crate::design::Solution> {
+    if problem.cost.is_none() {
+        return solve(problem, options);
+    }
+    let nearest = solve(&DesignProblem { cost: None, ..problem.clone() }, options)?;
+    if !nearest.usable() {
+        return Ok(nearest);
+    }
+    let with_cost = solve(problem, options)?;
+    Ok(if with_cost.usable() { with_cost } else { nearest })
+}
+
 /// The gain-only mode failed because of the envelopes: no link forced degenerate, and the
 /// envelopes hold the blocking links or the parts did not fit.
 fn held_by_envelopes(evidence: &Evidence) -> bool {
@@ -387,6 +418,8 @@ fn envelope_growth(
     problem: &DesignProblem,
     envelopes: &[Envelope],
 ) -> Result<Option<f64>> {
+    // feasibility only: the nearest design answers it, without the objective's slower solves
+    let problem = &DesignProblem { cost: None, ..problem.clone() };
     let fits = |g: f64| -> Result<bool> {
         let grown: Vec<Envelope> = envelopes.iter().map(|e| e.grown(g)).collect();
         let (mut log, mut evidence) = (Vec::new(), Evidence::default());
@@ -521,6 +554,7 @@ fn feasible(
 }
 
 /// The reasons of an infeasible target and the alternatives, each computed and verified.
+#[allow(clippy::too_many_arguments)] // the pipeline's state at the point of failure, each used
 fn infeasible(
     robot: &Robot,
     work: &Robot,
@@ -529,6 +563,7 @@ fn infeasible(
     scope: &Scope,
     parallel_axes: &[(usize, usize)],
     evidence: Evidence,
+    explore: Explore,
 ) -> Result<Outcome> {
     let unbalanceable = reasons::unbalanceable_prismatic(work, &scope.joints, request)?;
     let blocked = reasons::Blocked {
@@ -562,7 +597,7 @@ fn infeasible(
     if !hopeless {
         alternatives.extend(alternatives::lumped_alternative(robot, request, &evidence.forced_degenerate)?);
     }
-    if request.target.gim == GimTarget::Constant && held {
+    if request.target.gim == GimTarget::Constant && held && explore == Explore::All {
         alternatives.extend(near::near_alternative(work, request, scope, original)?);
     }
     if let Some(pi) = evidence.nearest.filter(|_| !hopeless) {

@@ -2,7 +2,7 @@
 //! tolerances, from the original arm's variation down to exact constancy.
 
 use super::request::{targeted_joints, Scope};
-use super::{simplify, verify, SimplifyRequest};
+use super::{verify, SimplifyRequest};
 use crate::analysis;
 use crate::{Error, Result, Robot};
 use serde::Serialize;
@@ -75,7 +75,7 @@ fn original_variation(robot: &Robot, request: &SimplifyRequest) -> Result<f64> {
 /// tighter one has (the sweep stops solving there and marks them infeasible).
 ///
 /// # Errors
-/// [`Error::Conflict`] for a target without a constant GIM part; as [`simplify`].
+/// [`Error::Conflict`] for a target without a constant GIM part; as [`super::simplify`].
 ///
 /// ```
 /// use denoc::design::simplify::pareto;
@@ -112,7 +112,8 @@ pub fn pareto(robot: &Robot, request: &SimplifyRequest) -> Result<Pareto> {
             points.push(ParetoPoint::infeasible(tolerance));
             continue;
         }
-        let report = simplify(robot, &SimplifyRequest { tolerance, ..request.clone() })?;
+        let request = SimplifyRequest { tolerance, ..request.clone() };
+        let report = super::simplify_with(robot, &request, super::Explore::NoNearConstant)?;
         reachable = report.design().is_some();
         points.push(match report.design() {
             Some(d) => {

@@ -391,7 +391,7 @@ pub fn arm_length_scale(robot: &Robot) -> f64 {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::design::PseudoInertia;
 
@@ -430,8 +430,8 @@ mod tests {
         assert!(((j.matrix() * e.q_matrix()).trace() - expected).abs() < 1e-12);
     }
 
-    /// Points on the surface of an ellipsoid (40 × 20 directions).
-    fn surface(e: &Ellipsoid) -> Vec<Vec3> {
+    /// Points on the surface of an ellipsoid (40 × 20 directions; also used by the geometry tests).
+    pub(crate) fn surface(e: &Ellipsoid) -> Vec<Vec3> {
         let mut out = Vec::new();
         for i in 0..40 {
             for j in 0..=20 {

@@ -321,25 +321,6 @@ mod tests {
         }
     }
 
-    /// Points on the inscribed ellipsoid's surface.
-    fn ellipsoid_points(e: &Envelope) -> Vec<Vec3> {
-        let el = e.inscribed_ellipsoid();
-        let mut out = Vec::new();
-        for i in 0..24 {
-            for j in 0..=12 {
-                let (th, ph) = (i as f64 * std::f64::consts::TAU / 24.0, j as f64 * std::f64::consts::PI / 12.0);
-                let local = Vector3::new(
-                    el.semi_axes[0] * ph.sin() * th.cos(),
-                    el.semi_axes[1] * ph.sin() * th.sin(),
-                    el.semi_axes[2] * ph.cos(),
-                );
-                let x = Vector3::new(el.centre.x, el.centre.y, el.centre.z) + el.axes * local;
-                out.push(Vec3::new(x.x, x.y, x.z));
-            }
-        }
-        out
-    }
-
     /// A tungsten body of 20 g at the inscribed ellipsoid's centre, spread as a solid
     /// ellipsoid of half its semi-axes, built as parts of `shape`.
     fn parts_in(e: &Envelope, shape: PartShape) -> Vec<crate::design::Part> {
@@ -374,7 +355,7 @@ mod tests {
             // the region is the shape: same volume, its inscribed ellipsoid inside the shape
             let v = shape.volume().unwrap();
             assert!((e.volume() - v).abs() < 1e-12 * v, "{shape}: {} against {v}", e.volume());
-            for x in ellipsoid_points(&e) {
+            for x in crate::design::envelope::tests::surface(&e.inscribed_ellipsoid()) {
                 assert!(inside_shape(&g, &x), "{shape}: ellipsoid point {x:?} of {e} outside");
             }
             // and parts built in the envelope lie in the shape

@@ -3,30 +3,19 @@
 //! ([`crate::design::simplify::pareto()`]) — what `denoc simplify --report` puts on the page.
 
 use crate::design::simplify::{pareto, Pareto};
-use crate::design::{DesignMode, Material, Part, Price, Redesign, SimplifyRequest};
+use crate::design::{Redesign, SimplifyRequest};
 use crate::Robot;
 
-/// What a report shows of a redesign beyond the two arms.
+/// What a report shows of a redesign beyond the two arms: the redesign itself (its arm,
+/// parts, material, price and verified variation: [`Redesign`]), the tolerance asked for and
+/// the trade-off curve.
 #[derive(Clone, Debug)]
 pub struct DesignSection {
-    /// The redesigned arm (every joint): the report's second arm.
-    pub robot: Robot,
-    /// The freedoms that produced it (a free-mode design moves material and has no parts).
-    pub mode: DesignMode,
-    /// The bill of materials ([`Redesign::parts`]).
-    pub parts: Vec<Part>,
-    /// The parts' material.
-    pub material: Material,
+    /// The redesign; its arm is the report's second arm and its price the one shown (not
+    /// computed again).
+    pub design: Redesign,
     /// The GIM variation asked for (relative), `None` for exact constancy.
     pub tolerance: Option<f64>,
-    /// Total added mass (kg).
-    pub added_mass: f64,
-    /// The GIM variation the design reaches over the whole joint space (relative, from its
-    /// exact Fourier coefficients: [`crate::design::Verification::exact_variation`]).
-    pub variation: f64,
-    /// What it costs the motors ([`Redesign::price`]; the report shows this one rather than
-    /// computing it again).
-    pub price: Price,
     /// The trade-off curve of the same request, or the sentence saying why there is none (a
     /// target that is not a constant GIM, an arm too large for near-constant targets).
     pub curve: std::result::Result<Pareto, String>,
@@ -36,17 +25,7 @@ impl DesignSection {
     /// The section of `design`, made by `request` (whose tolerance it records), with `curve`
     /// ([`trade_off`] of the same request, or a curve computed already).
     pub fn new(design: &Redesign, request: &SimplifyRequest, curve: std::result::Result<Pareto, String>) -> Self {
-        DesignSection {
-            robot: design.robot.clone(),
-            mode: design.mode,
-            parts: design.parts().cloned().collect(),
-            material: design.material,
-            tolerance: request.tolerance,
-            added_mass: design.added_mass,
-            variation: design.verification.exact_variation,
-            price: design.price.clone(),
-            curve,
-        }
+        DesignSection { design: design.clone(), tolerance: request.tolerance, curve }
     }
 }
 

@@ -283,8 +283,8 @@ pub fn trade_off_chart(design: &DesignSection, curve: &Pareto) -> LineChart {
         None => (left, "exact".to_string()),
     };
     series.push(Series {
-        label: format!("chosen design: {what}, {} kg", super::html::num(design.added_mass)),
-        points: vec![(x, design.added_mass)],
+        label: format!("chosen design: {what}, {} kg", super::html::num(design.design.added_mass)),
+        points: vec![(x, design.design.added_mass)],
         color: 1,
         style: Style::Marker,
     });

@@ -341,7 +341,8 @@ pub fn render(first: &Robot, other: Option<&Robot>, options: &ReportOptions) -> 
 /// assert!(html.contains("No trade-off curve: not computed here."));
 /// ```
 pub fn render_design(original: &Robot, design: &DesignSection, options: &ReportOptions) -> Result<String> {
-    let mut data = build_with_price(original, Some(&design.robot), options, Some(design.price.clone()))?;
+    let redesign = &design.design;
+    let mut data = build_with_price(original, Some(&redesign.robot), options, Some(redesign.price.clone()))?;
     data.design = Some(design.clone());
     html::page(&data)
 }

@@ -8,7 +8,7 @@ use super::html::{column, figures_block, num, table};
 use super::own_gains::{OwnGainArm, OwnGains, StepFigures, SAME_RESPONSE_RTOL, SETTLING_BAND};
 use super::plots::{svg, CHART_SIZE};
 use super::ReportData;
-use crate::design::{bom_rows, BeforeAfter, DesignMode, Price, Range, BOM_COLUMNS};
+use crate::design::{bom_rows, BeforeAfter, DesignMode, Part, Price, Range, BOM_COLUMNS};
 use crate::text::{chop, column_scale, xml_escape, NumberStyle};
 use crate::Result;
 use std::fmt::Write;
@@ -110,24 +110,25 @@ fn design(out: &mut String, data: &ReportData<'_>) -> Result<()> {
         Some(t) => format!("a GIM varying by at most {} (relative)", num(t)),
         None => "a constant GIM".to_string(),
     };
-    let total: f64 = d.parts.iter().map(|p| p.mass).sum();
-    let parts = match (d.parts.len(), d.mode) {
+    let list: Vec<Part> = d.design.parts().cloned().collect();
+    let total: f64 = list.iter().map(|p| p.mass).sum();
+    let parts = match (list.len(), d.design.mode) {
         (0, DesignMode::Free) => "no parts: material was moved (free mode), see What changed per link".to_string(),
         (0, _) => "no parts: nothing had to be added".to_string(),
-        (n, _) => format!("{n} parts of {}, {} kg in all", d.material, num(total)),
+        (n, _) => format!("{n} parts of {}, {} kg in all", d.design.material, num(total)),
     };
     let _ = writeln!(
         out,
         "<h3>The design</h3><p class=\"note\">Asked for {asked}: {}; {parts}. The GIM variation it reaches over the \
          whole joint space is at most {} (relative to its largest mean entry, from its exact Fourier coefficients). \
          Parts in the compiled link frames (origin on the joint axis, z along it).</p>",
-        d.mode,
-        num(d.variation),
+        d.design.mode,
+        num(d.design.verification.exact_variation),
     );
-    if !d.parts.is_empty() {
+    if !list.is_empty() {
         let header: Vec<String> = BOM_COLUMNS.iter().map(|c| c.to_string()).collect();
         let rows: Vec<(bool, Vec<String>)> =
-            bom_rows(&d.parts, NumberStyle::PAGE).into_iter().map(|r| (false, r.to_vec())).collect();
+            bom_rows(&list, NumberStyle::PAGE).into_iter().map(|r| (false, r.to_vec())).collect();
         table(out, &header, &rows);
     }
     out.push_str("<h3>The trade-off</h3>\n");

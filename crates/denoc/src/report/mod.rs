@@ -228,7 +228,7 @@ pub struct ReportData<'a> {
     pub analyses: Vec<std::result::Result<crate::analysis::Analysis, String>>,
     /// The price of going from the first arm to the second ([`crate::design::price()`]: added
     /// mass, motor inertia, holding and demo torques, first natural frequency), when there are
-    /// two with the same kinematics (a design's own, [`DesignSection::price`], for a report on
+    /// two with the same kinematics (a design's own, [`Redesign::price`](crate::design::Redesign::price), for a report on
     /// a design).
     pub price: Option<crate::design::Price>,
     /// Each arm under PD tuned to its own GIM, stepped from the step test's configurations
